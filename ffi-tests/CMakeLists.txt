@@ -1,0 +1,49 @@
+# C11 tests of the C ABI, one executable per test_*.c; test_pose also as C++17, test_version
+# against the static library. GRASPMC_SANITIZE builds them with ASan + UBSan;
+# GRASPMC_VALGRIND runs each under valgrind memcheck, where a definite leak fails.
+file(GLOB _c_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.c")
+
+set(_warnings -Wall -Wextra -Wpedantic -Werror)
+set(_sanitize_flags)
+if(GRASPMC_SANITIZE)
+  set(_sanitize_flags -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+endif()
+
+find_program(VALGRIND_PROGRAM valgrind)
+if(GRASPMC_VALGRIND AND NOT VALGRIND_PROGRAM)
+  message(FATAL_ERROR "GRASPMC_VALGRIND=ON but valgrind was not found")
+endif()
+
+function(graspmc_add_ffi_test name source library)
+  add_executable(${name} ${source})
+  target_compile_options(${name} PRIVATE ${_warnings} ${_sanitize_flags})
+  target_link_options(${name} PRIVATE ${_sanitize_flags})
+  target_link_libraries(${name} PRIVATE ${library} m)
+  if(GRASPMC_VALGRIND)
+    add_test(NAME ${name}
+             COMMAND ${VALGRIND_PROGRAM} --error-exitcode=1 --leak-check=full
+                     --errors-for-leak-kinds=definite,indirect $<TARGET_FILE:${name}>)
+  else()
+    add_test(NAME ${name} COMMAND ${name})
+  endif()
+endfunction()
+
+foreach(_source IN LISTS _c_tests)
+  get_filename_component(_name "${_source}" NAME_WE)
+  if(_name STREQUAL "test_version")
+    graspmc_add_ffi_test(${_name} "${_source}" GraspMC::graspmc_static)
+  else()
+    graspmc_add_ffi_test(${_name} "${_source}" GraspMC::graspmc)
+  endif()
+  set_target_properties(${_name} PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+endforeach()
+
+graspmc_add_ffi_test(test_pose_cxx test_pose_cxx.cpp GraspMC::graspmc)
+set_target_properties(test_pose_cxx PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+target_include_directories(test_pose_cxx PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+
+if(GRASPMC_SANITIZE)
+  # The tests really are instrumented (rustls-ffi's check).
+  add_test(NAME asan_instrumented
+           COMMAND sh -c "nm '$<TARGET_FILE:test_pose>' | grep -q __asan_init")
+endif()

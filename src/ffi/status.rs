@@ -1,0 +1,78 @@
+//! `gmc_status`, the return code of every fallible C function, and its text.
+
+use std::ffi::c_char;
+
+/// The result of a graspmc C function: `GMC_STATUS_OK` (0) or the kind of failure; the
+/// thread-local last-error message (`gmc_last_error_message`) says what exactly went wrong.
+///
+/// The values are part of the ABI and are never renumbered; new ones are only appended.
+#[repr(i32)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum gmc_status {
+    /// Success; the out-parameters were written.
+    Ok = 0,
+    /// An argument was out of its domain: NaN or infinite, not a unit quaternion, not a rigid
+    /// transform, an unknown enum value, a count out of range, ...
+    InvalidArgument = 1,
+    /// A pointer argument that must not be NULL was NULL.
+    NullPointer = 2,
+    /// A caller buffer was too small; the size needed was reported where the function says.
+    BufferTooSmall = 3,
+    /// graspmc panicked (a bug in graspmc); the call had no effect on the caller's data.
+    Panic = 4,
+}
+
+impl gmc_status {
+    /// The static, NUL-terminated description of this status.
+    fn description(self) -> &'static [u8] {
+        match self {
+            gmc_status::Ok => b"ok\0",
+            gmc_status::InvalidArgument => b"invalid argument\0",
+            gmc_status::NullPointer => b"null pointer argument\0",
+            gmc_status::BufferTooSmall => b"buffer too small\0",
+            gmc_status::Panic => b"internal panic in graspmc\0",
+        }
+    }
+
+    /// The status with this numeric value, if there is one.
+    fn from_code(code: i32) -> Option<gmc_status> {
+        [
+            gmc_status::Ok,
+            gmc_status::InvalidArgument,
+            gmc_status::NullPointer,
+            gmc_status::BufferTooSmall,
+            gmc_status::Panic,
+        ]
+        .into_iter()
+        .find(|status| *status as i32 == code)
+    }
+}
+
+/// A short, static, NUL-terminated English description of a status code, for logs.
+///
+/// Never NULL; an unknown code gives "unknown status". The string must not be freed.
+#[unsafe(no_mangle)]
+pub extern "C" fn gmc_status_str(code: i32) -> *const c_char {
+    ffi_guard!(c"unknown status".as_ptr(), {
+        match gmc_status::from_code(code) {
+            Some(status) => status.description().as_ptr().cast(),
+            None => c"unknown status".as_ptr(),
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::ffi::CStr;
+
+    #[test]
+    fn every_status_has_its_own_text_and_unknown_codes_have_one() {
+        let text = |code| unsafe { CStr::from_ptr(gmc_status_str(code)) }.to_str().unwrap();
+        assert_eq!(text(0), "ok");
+        assert_eq!(text(gmc_status::Panic as i32), "internal panic in graspmc");
+        assert_eq!(text(-7), "unknown status");
+        let texts: std::collections::HashSet<_> = (0..5).map(text).collect();
+        assert_eq!(texts.len(), 5);
+    }
+}
