@@ -86,9 +86,33 @@ enum gmc_status
    */
   GMC_STATUS_BUFFER_TOO_SMALL = 3,
   /**
-   * graspmc panicked (a bug in graspmc); the call had no effect on the caller's data.
+   * graspmc panicked (a bug in graspmc); the call had no effect on the caller's data. A
+   * handle that was in use is poisoned: every later call on it returns this status too.
    */
   GMC_STATUS_PANIC = 4,
+  /**
+   * A file could not be read or written; the message names it and the system's reason.
+   */
+  GMC_STATUS_IO_ERROR = 5,
+  /**
+   * A file or buffer was read but its content is malformed (URDF, mesh, ...); the message
+   * names the file and the element.
+   */
+  GMC_STATUS_PARSE_ERROR = 6,
+  /**
+   * A numerical computation failed (for example a Qhull precision error); the message
+   * carries the library's own text.
+   */
+  GMC_STATUS_NUMERICAL_ERROR = 7,
+  /**
+   * A caller's callback returned a nonzero code or an invalid value (NaN, a negative
+   * quality); the message gives the code or the value.
+   */
+  GMC_STATUS_CALLBACK_FAILED = 8,
+  /**
+   * The caller's progress callback asked to stop; the work done so far is kept.
+   */
+  GMC_STATUS_CANCELLED = 9,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L

@@ -18,8 +18,22 @@ pub enum gmc_status {
     NullPointer = 2,
     /// A caller buffer was too small; the size needed was reported where the function says.
     BufferTooSmall = 3,
-    /// graspmc panicked (a bug in graspmc); the call had no effect on the caller's data.
+    /// graspmc panicked (a bug in graspmc); the call had no effect on the caller's data. A
+    /// handle that was in use is poisoned: every later call on it returns this status too.
     Panic = 4,
+    /// A file could not be read or written; the message names it and the system's reason.
+    IoError = 5,
+    /// A file or buffer was read but its content is malformed (URDF, mesh, ...); the message
+    /// names the file and the element.
+    ParseError = 6,
+    /// A numerical computation failed (for example a Qhull precision error); the message
+    /// carries the library's own text.
+    NumericalError = 7,
+    /// A caller's callback returned a nonzero code or an invalid value (NaN, a negative
+    /// quality); the message gives the code or the value.
+    CallbackFailed = 8,
+    /// The caller's progress callback asked to stop; the work done so far is kept.
+    Cancelled = 9,
 }
 
 impl gmc_status {
@@ -31,6 +45,11 @@ impl gmc_status {
             gmc_status::NullPointer => b"null pointer argument\0",
             gmc_status::BufferTooSmall => b"buffer too small\0",
             gmc_status::Panic => b"internal panic in graspmc\0",
+            gmc_status::IoError => b"i/o error\0",
+            gmc_status::ParseError => b"malformed input\0",
+            gmc_status::NumericalError => b"numerical failure\0",
+            gmc_status::CallbackFailed => b"callback failed\0",
+            gmc_status::Cancelled => b"cancelled\0",
         }
     }
 
@@ -42,6 +61,11 @@ impl gmc_status {
             gmc_status::NullPointer,
             gmc_status::BufferTooSmall,
             gmc_status::Panic,
+            gmc_status::IoError,
+            gmc_status::ParseError,
+            gmc_status::NumericalError,
+            gmc_status::CallbackFailed,
+            gmc_status::Cancelled,
         ]
         .into_iter()
         .find(|status| *status as i32 == code)
@@ -72,7 +96,8 @@ mod tests {
         assert_eq!(text(0), "ok");
         assert_eq!(text(gmc_status::Panic as i32), "internal panic in graspmc");
         assert_eq!(text(-7), "unknown status");
-        let texts: std::collections::HashSet<_> = (0..5).map(text).collect();
-        assert_eq!(texts.len(), 5);
+        let texts: std::collections::HashSet<_> = (0..10).map(text).collect();
+        assert_eq!(texts.len(), 10);
+        assert_eq!(text(10), "unknown status");
     }
 }
