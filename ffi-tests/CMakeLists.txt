@@ -19,6 +19,7 @@ function(graspmc_add_ffi_test name source library)
   target_compile_options(${name} PRIVATE ${_warnings} ${_sanitize_flags})
   target_link_options(${name} PRIVATE ${_sanitize_flags})
   target_link_libraries(${name} PRIVATE ${library} m)
+  target_compile_definitions(${name} PRIVATE GMC_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   if(GRASPMC_VALGRIND)
     add_test(NAME ${name}
              COMMAND ${VALGRIND_PROGRAM} --error-exitcode=1 --leak-check=full

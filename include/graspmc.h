@@ -38,6 +38,87 @@
 
 
 /**
+ * The finger joint's value when the gripper is fully open: 0.085 m between the pads.
+ */
+#define PARALLEL_JAW_OPEN 0.0425
+
+/**
+ * The finger joint's value when the gripper is closed: the pads touch.
+ */
+#define PARALLEL_JAW_CLOSED 0.0
+
+/**
+ * The fingers closed onto the object in force closure (ε > 0).
+ */
+#define GMC_GRASP_VALID 0
+
+/**
+ * The opened gripper at the pose collides with the object.
+ */
+#define GMC_GRASP_COLLISION 1
+
+/**
+ * A finger closed without touching, or fewer than two contacts formed.
+ */
+#define GMC_GRASP_NO_CONTACT 2
+
+/**
+ * Contacts formed but do not hold the object (ε = 0).
+ */
+#define GMC_GRASP_NO_FORCE_CLOSURE 3
+
+/**
+ * Returned by a contact callback that needs room for more contacts than `out->capacity`,
+ * after setting `out->count` to the number it needs; graspmc calls it once more with a buffer
+ * that large (up to `GMC_GWS_MAX_WRENCHES` contacts).
+ */
+#define GMC_CALLBACK_BUFFER_TOO_SMALL 1
+
+/**
+ * A fixed joint.
+ */
+#define GMC_JOINT_FIXED 0
+
+/**
+ * A prismatic joint.
+ */
+#define GMC_JOINT_PRISMATIC 1
+
+/**
+ * A revolute joint.
+ */
+#define GMC_JOINT_REVOLUTE 2
+
+/**
+ * A continuous joint.
+ */
+#define GMC_JOINT_CONTINUOUS 3
+
+/**
+ * The fast exact computation (default): a force-closure pre-test, then an expanding polytope
+ * from the origin; reports no volume or facet count.
+ */
+#define GMC_GWS_METHOD_FAST 0
+
+/**
+ * The full Qhull hull: also reports the volume and facet count.
+ */
+#define GMC_GWS_METHOD_HULL 1
+
+
+
+/**
+ * `gmc_sampler_options.algorithm`: random-walk Metropolis–Hastings, `N(x, σ² I)` steps with
+ * `σ = proposal_scale`.
+ */
+#define GMC_ALGORITHM_RANDOM_WALK 0
+
+/**
+ * `gmc_sampler_options.algorithm`: MCMC Kameleon (the default).
+ */
+#define GMC_ALGORITHM_KAMELEON 1
+
+/**
  * Major version of the library the header belongs to.
  */
 #define GMC_VERSION_MAJOR 0
@@ -56,6 +137,75 @@
  * The ABI revision of the header; it changes on every incompatible change of the C ABI.
  */
 #define GMC_ABI_VERSION 1
+
+/**
+ * The largest mesh file graspmc reads (1 GiB); larger files are refused before reading.
+ */
+#define MAX_MESH_FILE_BYTES (1 << 30)
+
+/**
+ * At most this many points (the first ones) enter [`median_heuristic_width`], which bounds its
+ * cost at `MEDIAN_HEURISTIC_POINTS²/2` distances; a random subsample's first points are a
+ * random subset of it.
+ */
+#define MEDIAN_HEURISTIC_POINTS 256
+
+/**
+ * The origin counts as strictly inside the GWS only when it is farther than this (relative to
+ * the largest wrench norm) from the boundary; closer, or outside, ε = 0 and there is no force
+ * closure. Both methods apply the same rule, so an origin lying on a facet up to rounding
+ * (a computed distance of ±1e-17) gives exactly 0, never a spurious tiny positive ε.
+ */
+#define BOUNDARY_TOLERANCE 1e-12
+
+/**
+ * Relative singular-value threshold of the affine rank: a direction counts when its singular
+ * value (of the centred wrench matrix) exceeds this times the largest one. Sets flatter than
+ * that are treated as flat: rank < 6 and ε = 0, for both methods alike, so Qhull never sees them.
+ */
+#define RANK_TOLERANCE 1e-9
+
+/**
+ * Largest number of primitive wrenches one evaluation accepts. The fast path copes with many
+ * more, but the Qhull hull of a few thousand 6-D points already takes seconds to minutes.
+ */
+#define MAX_WRENCHES 4096
+
+/**
+ * How far from 1 a contact normal's length may be. Accepted normals are normalised before use.
+ */
+#define NORMAL_TOLERANCE 1e-6
+
+/**
+ * The burn-in length of [`SamplerParams::new`].
+ */
+#define DEFAULT_BURN_IN 1000
+
+/**
+ * The dart radius ω of the paper.
+ */
+#define DEFAULT_DART_RADIUS 0.7
+
+/**
+ * The dart probability `P_check` of the paper.
+ */
+#define DEFAULT_DART_PROBABILITY 0.5
+
+/**
+ * The subsample size `n` of the paper.
+ */
+#define DEFAULT_SUBSAMPLE_SIZE 100
+
+/**
+ * The acceptance rate the scale `ν` is learnt towards during burn-in.
+ */
+#define TARGET_ACCEPTANCE 0.234
+
+/**
+ * A mode needs at least this many samples per chart dimension for a covariance of its own;
+ * with fewer it gets the pooled estimate.
+ */
+#define MIN_SAMPLES_PER_DIMENSION 10
 
 /**
  * The result of a graspmc C function: `GMC_STATUS_OK` (0) or the kind of failure; the
@@ -123,6 +273,95 @@ typedef int32_t gmc_status;
 #endif // __cplusplus
 
 /**
+ * A grasp evaluator: built-in, or the caller's callbacks. Shareable: `gmc_evaluator_evaluate`
+ * may be called from several threads; callback evaluators run one callback at a time.
+ */
+typedef struct gmc_evaluator gmc_evaluator;
+
+/**
+ * A gripper: its URDF model and grasp spec. Immutable and shareable between threads; an
+ * evaluator made from it keeps its own reference, so it may be freed at any time.
+ */
+typedef struct gmc_gripper gmc_gripper;
+
+/**
+ * An object to grasp: its welded surface, collision mesh and mass properties. Immutable and
+ * shareable between threads; evaluators keep their own reference.
+ */
+typedef struct gmc_object gmc_object;
+
+/**
+ * An MCMC chain over R^d (opaque). Made by `gmc_sampler_new_euclidean`, released by
+ * `gmc_sampler_free`; used by one thread at a time.
+ */
+typedef struct gmc_sampler gmc_sampler;
+
+/**
+ * The friction model and torque normalisation of the Grasp Wrench Space (DESIGN §5).
+ */
+typedef struct gmc_gws_params {
+  /**
+   * `sizeof(gmc_gws_params)`, set by `gmc_gws_params_default`.
+   */
+  uint32_t struct_size;
+  /**
+   * Coulomb friction μ >= 0; 0 gives one wrench (the normal) per contact.
+   */
+  double friction;
+  /**
+   * Edges of the linearised friction cone, >= 3 when friction > 0.
+   */
+  uint32_t cone_edges;
+  /**
+   * Torque reference point (usually the object's centre of mass), object frame.
+   */
+  double torque_reference[3];
+  /**
+   * Torque scale ρ > 0 (usually the largest distance from the reference to the surface).
+   */
+  double torque_scale;
+  /**
+   * Torsional friction length γ_t >= 0 of the soft-finger model; 0 = off.
+   */
+  double torsional_friction;
+  /**
+   * `GMC_GWS_METHOD_FAST` (default) or `GMC_GWS_METHOD_HULL`.
+   */
+  uint32_t method;
+} gmc_gws_params;
+
+/**
+ * Settings of the built-in evaluator.
+ */
+typedef struct gmc_evaluator_options {
+  /**
+   * `sizeof(gmc_evaluator_options)`, set by `gmc_evaluator_options_default`.
+   */
+  uint32_t struct_size;
+  /**
+   * Friction, cone edges, soft fingers and method; torque reference and scale are taken
+   * from the object (its centre of mass and ρ).
+   */
+  struct gmc_gws_params gws;
+  /**
+   * Contact points within this distance of the object count (metres, >= 0).
+   */
+  double contact_prediction;
+  /**
+   * At most this many representative contacts per finger (>= 1).
+   */
+  uint32_t contacts_per_finger;
+  /**
+   * Scan step of revolute fingers: largest motion of a shape point per step (metres).
+   */
+  double closing_step;
+  /**
+   * Bisection tolerance of a revolute finger's impact (metres of motion).
+   */
+  double closing_tolerance;
+} gmc_evaluator_options;
+
+/**
  * A rigid pose: `x ↦ R(orientation) x + position`.
  *
  * `orientation` is a unit quaternion stored `w, x, y, z`. Inputs must have a norm within 1e-6
@@ -139,6 +378,573 @@ typedef struct gmc_pose {
    */
   double orientation[4];
 } gmc_pose;
+
+/**
+ * What a contact callback is asked: the grasp pose, gripper frame in the object frame.
+ */
+typedef struct gmc_contact_query {
+  /**
+   * `sizeof(gmc_contact_query)` of the library; fields beyond what the caller's header
+   * knows may follow in later versions.
+   */
+  uint32_t struct_size;
+  /**
+   * The grasp to evaluate.
+   */
+  struct gmc_pose grasp;
+} gmc_contact_query;
+
+/**
+ * A contact: a point on the object and the unit normal there pointing INTO the object (the
+ * direction the finger pushes), both in the object frame. Metres.
+ */
+typedef struct gmc_contact {
+  /**
+   * Contact point.
+   */
+  double point[3];
+  /**
+   * Unit inward normal.
+   */
+  double normal[3];
+} gmc_contact;
+
+/**
+ * Where a contact callback writes its contacts.
+ */
+typedef struct gmc_contact_result {
+  /**
+   * A graspmc-owned buffer of `capacity` contacts, valid during the call only.
+   */
+  struct gmc_contact *contacts;
+  /**
+   * Its capacity.
+   */
+  size_t capacity;
+  /**
+   * Set by the callback: the contacts written (<= capacity), or the number needed when it
+   * returns `GMC_CALLBACK_BUFFER_TOO_SMALL`.
+   */
+  size_t count;
+} gmc_contact_result;
+
+/**
+ * A caller's contact evaluation (a simulator closing its fingers).
+ *
+ * `evaluate(user_data, query, out)` writes the contacts of `query->grasp` (object frame,
+ * unit normals pointing into the object) into `out->contacts` and sets `out->count`; it
+ * returns 0 on success, `GMC_CALLBACK_BUFFER_TOO_SMALL` to ask for more room, any other value
+ * for a failure (graspmc then returns `GMC_STATUS_CALLBACK_FAILED` with the code in the
+ * message). `query` and `out` are valid during the call only. Calls come one at a time,
+ * never re-entrantly; a callback must not call back into the same evaluator. C++ must catch
+ * every exception inside. `destroy(user_data)` (may be NULL) runs exactly once, when the
+ * evaluator is freed — not when its creation fails.
+ */
+typedef struct gmc_contact_callback {
+  /**
+   * `sizeof(gmc_contact_callback)`.
+   */
+  uint32_t struct_size;
+  /**
+   * Passed to `evaluate` and `destroy`.
+   */
+  void *user_data;
+  /**
+   * The evaluation (not NULL).
+   */
+  int32_t (*evaluate)(void *user_data,
+                      const struct gmc_contact_query *query,
+                      struct gmc_contact_result *out);
+  /**
+   * The finaliser of `user_data`, or NULL.
+   */
+  void (*destroy)(void *user_data);
+} gmc_contact_callback;
+
+/**
+ * A caller's quality function.
+ *
+ * `evaluate(user_data, grasp, quality)` writes a finite, non-negative quality of `grasp`
+ * (gripper frame in the object frame; 0 = no grasp) and returns 0, or returns nonzero for a
+ * failure (`GMC_STATUS_CALLBACK_FAILED`). NaN, infinite or negative qualities are errors, not
+ * densities. Threading, re-entrancy and `destroy` as for `gmc_contact_callback`.
+ */
+typedef struct gmc_quality_callback {
+  /**
+   * `sizeof(gmc_quality_callback)`.
+   */
+  uint32_t struct_size;
+  /**
+   * Passed to `evaluate` and `destroy`.
+   */
+  void *user_data;
+  /**
+   * The quality function (not NULL).
+   */
+  int32_t (*evaluate)(void *user_data, const struct gmc_pose *grasp, double *quality);
+  /**
+   * The finaliser of `user_data`, or NULL.
+   */
+  void (*destroy)(void *user_data);
+} gmc_quality_callback;
+
+/**
+ * The result of `gmc_evaluator_evaluate`.
+ */
+typedef struct gmc_grasp_result {
+  /**
+   * `GMC_GRASP_VALID`, `GMC_GRASP_COLLISION`, `GMC_GRASP_NO_CONTACT` or
+   * `GMC_GRASP_NO_FORCE_CLOSURE`.
+   */
+  uint32_t status;
+  /**
+   * The quality ε (0 unless valid).
+   */
+  double quality;
+  /**
+   * How many contacts the evaluation found (may exceed the buffer's capacity).
+   */
+  size_t contact_count;
+  /**
+   * How many joint values it has (the gripper's joint count; 0 for callback evaluators).
+   */
+  size_t joint_count;
+} gmc_grasp_result;
+
+/**
+ * The search of `gmc_demonstrate` (see `DemonstrationOptions` in the Rust docs).
+ */
+typedef struct gmc_demonstration_options {
+  /**
+   * `sizeof(gmc_demonstration_options)`, set by `gmc_demonstration_options_default`.
+   */
+  uint32_t struct_size;
+  /**
+   * Seed of the surface-point draws; the same seed gives the same demonstrations.
+   */
+  uint64_t seed;
+  /**
+   * Demonstrations wanted.
+   */
+  size_t count;
+  /**
+   * The gripper's approach axis in its own frame.
+   */
+  double approach_axis[3];
+  /**
+   * Largest tilt of the approach direction from the inward normal (radians).
+   */
+  double max_tilt;
+  /**
+   * Rings of tilted directions (0 = along the normal only).
+   */
+  uint32_t tilt_rings;
+  /**
+   * Directions per ring.
+   */
+  uint32_t ring_directions;
+  /**
+   * Roll angles about the approach direction.
+   */
+  uint32_t rolls;
+  /**
+   * Nearest position of the gripper frame along the approach, from the surface point
+   * (metres; negative = outside).
+   */
+  double min_depth;
+  /**
+   * Farthest position.
+   */
+  double max_depth;
+  /**
+   * Positions tried between them, ends included.
+   */
+  uint32_t depth_steps;
+  /**
+   * Smallest distance between two demonstrations (metres).
+   */
+  double min_separation;
+  /**
+   * Surface points tried before giving up.
+   */
+  size_t max_surface_points;
+} gmc_demonstration_options;
+
+/**
+ * A demonstrated grasp.
+ */
+typedef struct gmc_demonstration {
+  /**
+   * The grasp, gripper frame in the object frame.
+   */
+  struct gmc_pose pose;
+  /**
+   * Its quality ε.
+   */
+  double quality;
+  /**
+   * The surface point it was searched from (object frame).
+   */
+  double surface_point[3];
+} gmc_demonstration;
+
+/**
+ * One joint of a finger in a grasp spec given through `gmc_gripper_options`.
+ */
+typedef struct gmc_closing_joint {
+  /**
+   * The URDF joint name (UTF-8, NUL-terminated).
+   */
+  const char *joint;
+  /**
+   * Which finger it belongs to (0-based; joints of one finger close together).
+   */
+  uint32_t finger;
+  /**
+   * Its value with the gripper open.
+   */
+  double open;
+  /**
+   * Its value with the finger fully closed.
+   */
+  double closed;
+} gmc_closing_joint;
+
+/**
+ * How to load a gripper: mesh search paths and the grasp spec.
+ *
+ * The spec comes from, in this order: `closing_joints` when `closing_joint_count > 0` (with
+ * `frame_link` and `approach_axis`), else the TOML sidecar `spec_path` when not NULL, else the
+ * default of a prismatic parallel-jaw gripper (each prismatic joint a finger, the TCP-like
+ * link as frame, approach +z).
+ */
+typedef struct gmc_gripper_options {
+  /**
+   * `sizeof(gmc_gripper_options)`, set by `gmc_gripper_options_default`.
+   */
+  uint32_t struct_size;
+  /**
+   * Folders searched for `package://` and relative mesh URIs after the URDF's folder.
+   */
+  const char *const *search_paths;
+  /**
+   * Number of `search_paths`.
+   */
+  size_t search_path_count;
+  /**
+   * A TOML grasp-spec file, or NULL.
+   */
+  const char *spec_path;
+  /**
+   * The gripper-frame link of an inline spec (required with `closing_joints`).
+   */
+  const char *frame_link;
+  /**
+   * The approach axis of an inline spec, gripper frame.
+   */
+  double approach_axis[3];
+  /**
+   * The joints of an inline spec, or NULL.
+   */
+  const struct gmc_closing_joint *closing_joints;
+  /**
+   * Number of `closing_joints`; 0 = no inline spec.
+   */
+  size_t closing_joint_count;
+} gmc_gripper_options;
+
+/**
+ * A joint of a loaded gripper, as `gmc_gripper_joint` reports it.
+ */
+typedef struct gmc_joint_info {
+  /**
+   * `GMC_JOINT_FIXED`, `GMC_JOINT_PRISMATIC`, `GMC_JOINT_REVOLUTE` or `GMC_JOINT_CONTINUOUS`.
+   */
+  uint32_t kind;
+  /**
+   * Lower limit (−infinity for continuous and fixed joints).
+   */
+  double lower;
+  /**
+   * Upper limit (+infinity for continuous and fixed joints).
+   */
+  double upper;
+  /**
+   * Index of the joint it follows (`mimic`), or -1.
+   */
+  int64_t mimic_leader;
+  /**
+   * The mimic multiplier (1 without mimic).
+   */
+  double mimic_multiplier;
+  /**
+   * The mimic offset (0 without mimic).
+   */
+  double mimic_offset;
+  /**
+   * Index of the parent link.
+   */
+  size_t parent_link;
+  /**
+   * Index of the child link.
+   */
+  size_t child_link;
+} gmc_joint_info;
+
+/**
+ * The quality of a contact set.
+ */
+typedef struct gmc_gws_result {
+  /**
+   * ε: the distance from the origin to the hull boundary when the origin is strictly
+   * inside (force closure), else 0.
+   */
+  double epsilon;
+  /**
+   * The 6-D hull volume; NAN when the hull was not built (the fast method, or fewer than 7
+   * wrenches or affine rank below 6).
+   */
+  double volume;
+  /**
+   * Whether the origin is strictly inside the hull.
+   */
+  bool force_closure;
+  /**
+   * Affine rank of the primitive wrenches, 0 to 6.
+   */
+  uint32_t rank;
+  /**
+   * The smallest signed distance from the origin to a facet hyperplane (positive inside);
+   * NAN when unknown (no hull built and no force closure).
+   */
+  double min_signed_distance;
+  /**
+   * Number of hull facets; 0 when the hull was not built.
+   */
+  uint32_t facet_count;
+} gmc_gws_result;
+
+/**
+ * How to read an object mesh.
+ */
+typedef struct gmc_object_options {
+  /**
+   * `sizeof(gmc_object_options)`, set by `gmc_object_options_default`.
+   */
+  uint32_t struct_size;
+  /**
+   * Metres per mesh unit: 1 (default) for metres, 0.001 for millimetres.
+   */
+  double unit_scale;
+} gmc_object_options;
+
+/**
+ * What `gmc_object_properties` reports (object frame, metres).
+ */
+typedef struct gmc_object_info {
+  /**
+   * Vertices after welding.
+   */
+  size_t vertex_count;
+  /**
+   * Triangles after dropping degenerate ones.
+   */
+  size_t triangle_count;
+  /**
+   * Whether the surface is closed and consistently oriented.
+   */
+  bool watertight;
+  /**
+   * The enclosed volume (m³); NAN when the surface is not watertight.
+   */
+  double volume;
+  /**
+   * Centre of mass of the enclosed solid (or of the surface area when not watertight): the
+   * torque reference of the grasp quality.
+   */
+  double center_of_mass[3];
+  /**
+   * ρ, the largest distance from the centre of mass to the surface: the torque scale.
+   */
+  double torque_scale;
+  /**
+   * Lower corner of the axis-aligned bounds.
+   */
+  double bounds_min[3];
+  /**
+   * Upper corner of the axis-aligned bounds.
+   */
+  double bounds_max[3];
+  /**
+   * How many warnings `gmc_object_warning` has (e.g. "not watertight").
+   */
+  size_t warning_count;
+} gmc_object_info;
+
+/**
+ * How `gmc_sampler_new_euclidean` sets up a chain; fill it with `gmc_sampler_options_default`.
+ *
+ * The combined kernel takes, in each iteration, with probability `dart_probability` a dart
+ * between regions around `dart_modes`, else a local step of `algorithm`. The first
+ * `gmc_sampler_run` runs `burn_in` iterations first: Kameleon redraws its subsample (from the
+ * chain's history) before each of them and learns `proposal_scale` if `learn_scale`; dart
+ * covariances that were not given are estimated (first half local steps only, second half
+ * with provisional regions from a shared estimate). After burn-in all is frozen.
+ */
+typedef struct gmc_sampler_options {
+  /**
+   * `sizeof(gmc_sampler_options)`.
+   */
+  uint32_t struct_size;
+  /**
+   * `GMC_ALGORITHM_KAMELEON` (default) or `GMC_ALGORITHM_RANDOM_WALK`.
+   */
+  uint32_t algorithm;
+  /**
+   * Seed of the chain's generator: equal seeds and options give equal chains (default 0).
+   */
+  uint64_t seed;
+  /**
+   * Burn-in iterations (default 1000).
+   */
+  size_t burn_in;
+  /**
+   * Kameleon: ν, the scale of the kernel term; random walk: σ, the step size.
+   * `<= 0`: `2.38 / sqrt(dim)` (default 0).
+   */
+  double proposal_scale;
+  /**
+   * Kameleon: γ > 0, the standard deviation of the isotropic term `γ² I` (default 0.1).
+   */
+  double noise;
+  /**
+   * Kameleon: `n >= 1`, the subsample size (default 100).
+   */
+  size_t subsample;
+  /**
+   * Kameleon: the Gaussian kernel's width σ; `<= 0` for the median heuristic over the
+   * subsample (default 0).
+   */
+  double kernel_width;
+  /**
+   * Kameleon: learn ν during burn-in towards an acceptance rate of 0.234 (default false).
+   */
+  bool learn_scale;
+  /**
+   * `P_check` in `[0, 1]`, the probability of a dart per iteration; 0 = no darting
+   * (default).
+   */
+  double dart_probability;
+  /**
+   * ω > 0, the dart regions' radius in standard deviations (default 0.7).
+   */
+  double dart_radius;
+  /**
+   * `dart_mode_count × dim` doubles, row-major: the modes the regions are centred on.
+   */
+  const double *dart_modes;
+  /**
+   * The number of modes (>= 1 when darting).
+   */
+  size_t dart_mode_count;
+  /**
+   * `dart_mode_count × dim × dim` doubles (one row-major symmetric positive-definite
+   * covariance per mode), or NULL: estimated during burn-in, which must then be >= 2.
+   */
+  const double *dart_covariances;
+} gmc_sampler_options;
+
+/**
+ * A log density over R^d computed by the caller, copied by `gmc_sampler_new_euclidean`.
+ *
+ * `evaluate(user_data, x, dim, log_density)` writes `log π(x)` (up to a constant) to
+ * `*log_density` and returns 0; `-INFINITY` marks a point outside the support. A nonzero
+ * return, or a NaN or `+INFINITY` value, stops the run with `GMC_STATUS_CALLBACK_FAILED`.
+ * `x` (`dim` doubles) and `log_density` are valid during the call only. `destroy` (may be
+ * NULL) is called with `user_data` exactly once, by `gmc_sampler_free`; not if
+ * `gmc_sampler_new_euclidean` fails, when `user_data` stays the caller's. Both are called only
+ * on the thread that is calling the sampler, one call at a time, never re-entrantly; they must
+ * not call functions on the same sampler, and C++ must not throw out of them.
+ */
+typedef struct gmc_log_density {
+  /**
+   * `sizeof(gmc_log_density)`.
+   */
+  uint32_t struct_size;
+  /**
+   * Passed to `evaluate` and `destroy`; graspmc never reads it.
+   */
+  void *user_data;
+  /**
+   * The log density; not NULL.
+   */
+  int32_t (*evaluate)(void *user_data, const double *x, size_t dim, double *log_density);
+  /**
+   * Releases `user_data`; may be NULL.
+   */
+  void (*destroy)(void *user_data);
+} gmc_log_density;
+
+/**
+ * What a sampler has done, written by `gmc_sampler_run`; set `struct_size` to
+ * `sizeof(gmc_sampler_stats)` before the call.
+ *
+ * The move counts are those after burn-in.
+ */
+typedef struct gmc_sampler_stats {
+  /**
+   * Set by the caller: `sizeof(gmc_sampler_stats)`.
+   */
+  uint32_t struct_size;
+  /**
+   * Burn-in iterations done.
+   */
+  uint64_t burn_in_iterations;
+  /**
+   * Iterations done after burn-in, over all runs (one sample each).
+   */
+  uint64_t iterations;
+  /**
+   * Samples written to `samples` by the last `gmc_sampler_run`.
+   */
+  uint64_t run_iterations;
+  /**
+   * Local (random-walk or Kameleon) steps proposed.
+   */
+  uint64_t local_proposals;
+  /**
+   * Local steps accepted.
+   */
+  uint64_t local_accepted;
+  /**
+   * Darts tried, including those from a state in no region.
+   */
+  uint64_t darts_attempted;
+  /**
+   * Darts accepted.
+   */
+  uint64_t darts_accepted;
+  /**
+   * Darts tried from a state in no region (rejected moves).
+   */
+  uint64_t darts_outside_regions;
+  /**
+   * Log-density evaluations, burn-in and the start point included.
+   */
+  uint64_t target_evaluations;
+  /**
+   * Seconds spent in `gmc_sampler_new_euclidean` and `gmc_sampler_run`.
+   */
+  double elapsed_seconds;
+  /**
+   * ν (Kameleon, learnt or given) or σ (random walk) in use.
+   */
+  double proposal_scale;
+  /**
+   * The Kameleon kernel width in use; 0 for the random walk.
+   */
+  double kernel_width;
+} gmc_sampler_stats;
 
 #ifdef __cplusplus
 extern "C" {
@@ -166,6 +972,326 @@ size_t gmc_last_error_length(void);
  * `buffer` must be valid for `capacity` bytes of writing; `out_length` for one `size_t`.
  */
 GMC_MUST_USE gmc_status gmc_last_error_message(char *buffer, size_t capacity, size_t *out_length);
+
+/**
+ * Fills `options` with the built-in evaluator's defaults: μ = 0.5 with 8 cone edges, 0.5 mm
+ * contact prediction, 4 contacts per finger, 1 mm scan steps refined to 1 µm.
+ *
+ * # Safety
+ * `options` is NULL or valid for writing one `gmc_evaluator_options`.
+ */
+GMC_MUST_USE gmc_status gmc_evaluator_options_default(struct gmc_evaluator_options *options);
+
+/**
+ * The built-in evaluator of `gripper` on `object` (DESIGN §6), with `options` (NULL = the
+ * defaults). It keeps its own references: the gripper and object handles may be freed first.
+ * `*out` is written only on success; free it with `gmc_evaluator_free`.
+ *
+ * # Safety
+ * `gripper` and `object` are NULL or live handles; `options` NULL or filled; `out` NULL or
+ * valid for writing one pointer.
+ */
+GMC_MUST_USE
+gmc_status gmc_evaluator_new_builtin(const struct gmc_gripper *gripper,
+                                     const struct gmc_object *object,
+                                     const struct gmc_evaluator_options *options,
+                                     const struct gmc_evaluator **out);
+
+/**
+ * An evaluator that asks `callback` for the contacts of each grasp and computes ε with
+ * `params` (its torque reference and scale should be the object's centre of mass and ρ;
+ * NULL = `gmc_gws_params_default`). `*callback` is copied. On failure `destroy` is not
+ * called and `*out` is not written.
+ *
+ * # Safety
+ * `callback` is NULL or a filled `gmc_contact_callback` whose functions honour its contract;
+ * `params` NULL or filled; `out` NULL or valid for writing one pointer.
+ */
+GMC_MUST_USE
+gmc_status gmc_evaluator_new_contact_callback(const struct gmc_contact_callback *callback,
+                                              const struct gmc_gws_params *params,
+                                              const struct gmc_evaluator **out);
+
+/**
+ * An evaluator whose quality is `callback`'s. `*callback` is copied. On failure `destroy` is
+ * not called and `*out` is not written.
+ *
+ * # Safety
+ * `callback` is NULL or a filled `gmc_quality_callback` whose functions honour its contract;
+ * `out` NULL or valid for writing one pointer.
+ */
+GMC_MUST_USE
+gmc_status gmc_evaluator_new_quality_callback(const struct gmc_quality_callback *callback,
+                                              const struct gmc_evaluator **out);
+
+/**
+ * Releases an evaluator handle; NULL is fine. A callback evaluator's `destroy` runs when the
+ * last reference (this handle, or a learner made from it) goes. Must not be called twice.
+ *
+ * # Safety
+ * `evaluator` is NULL or a handle from a `gmc_evaluator_new_*` not freed before.
+ */
+void gmc_evaluator_free(const struct gmc_evaluator *evaluator);
+
+/**
+ * Evaluates the grasp `grasp` (gripper frame in the object frame).
+ *
+ * Writes the verdict into `*out`; up to `contact_capacity` contacts into `contacts` and up
+ * to `joint_capacity` final joint values into `joint_values` (either buffer may be NULL with
+ * capacity 0; `out->contact_count` and `out->joint_count` give the full counts, so a larger
+ * buffer can be offered next time). `GMC_STATUS_CALLBACK_FAILED` when a callback fails or
+ * returns unusable data, `GMC_STATUS_NUMERICAL_ERROR` for a Qhull failure; outputs are
+ * written only on success.
+ *
+ * # Safety
+ * `evaluator` is NULL or a live handle; `grasp` NULL or valid; `out` NULL or valid for one
+ * `gmc_grasp_result`; `contacts` valid for `contact_capacity` contacts; `joint_values` for
+ * `joint_capacity` doubles.
+ */
+GMC_MUST_USE
+gmc_status gmc_evaluator_evaluate(const struct gmc_evaluator *evaluator,
+                                  const struct gmc_pose *grasp,
+                                  struct gmc_grasp_result *out,
+                                  struct gmc_contact *contacts,
+                                  size_t contact_capacity,
+                                  double *joint_values,
+                                  size_t joint_capacity);
+
+/**
+ * Fills `options` with the defaults of `gmc_demonstrate`: 5 demonstrations 2 cm apart, seed
+ * 0, approach +z, tilts up to 40° in 2 rings of 6, 8 rolls, depths −2 to +1 cm in 4 steps, up
+ * to 400 surface points.
+ *
+ * # Safety
+ * `options` is NULL or valid for writing one `gmc_demonstration_options`.
+ */
+GMC_MUST_USE
+gmc_status gmc_demonstration_options_default(struct gmc_demonstration_options *options);
+
+/**
+ * Makes demonstrations as the paper does in simulation: from surface points of `object`,
+ * the valid grasp of highest ε over approach directions, rolls and depths, judged by
+ * `evaluator`.
+ *
+ * Writes up to `capacity` demonstrations into `out` and their number into `*out_count`. When
+ * the surface points run out first, fewer than `options->count` are written and the call
+ * still succeeds: check `*out_count`. Deterministic for a given seed.
+ *
+ * # Safety
+ * `evaluator` and `object` are NULL or live handles; `options` NULL or filled; `out` valid
+ * for `capacity` demonstrations; `out_count` NULL or valid for one `size_t`.
+ */
+GMC_MUST_USE
+gmc_status gmc_demonstrate(const struct gmc_evaluator *evaluator,
+                           const struct gmc_object *object,
+                           const struct gmc_demonstration_options *options,
+                           struct gmc_demonstration *out,
+                           size_t capacity,
+                           size_t *out_count);
+
+/**
+ * Fills `options` with the defaults: no search paths, no spec (the parallel-jaw default),
+ * approach axis +z, and `struct_size`.
+ *
+ * # Safety
+ * `options` is NULL or valid for writing one `gmc_gripper_options`.
+ */
+GMC_MUST_USE gmc_status gmc_gripper_options_default(struct gmc_gripper_options *options);
+
+/**
+ * Loads a gripper from the URDF file `path` with `options` (NULL = the defaults).
+ *
+ * Meshes (STL, OBJ, DAE) are resolved against the URDF's folder, then the search paths.
+ * Errors name the file and the element: `GMC_STATUS_IO_ERROR` for a missing URDF or mesh file
+ * or an unknown package, `GMC_STATUS_PARSE_ERROR` for malformed XML, a mesh without
+ * triangles, a joint tree with a loop or two roots, `GMC_STATUS_INVALID_ARGUMENT` for a grasp
+ * spec that does not fit the gripper. `*out` is written only on success; free it with
+ * `gmc_gripper_free`.
+ *
+ * # Safety
+ * `path` is NULL or a NUL-terminated string; `options` NULL or a filled
+ * `gmc_gripper_options`; `out` NULL or valid for writing one pointer.
+ */
+GMC_MUST_USE
+gmc_status gmc_gripper_load_urdf(const char *path,
+                                 const struct gmc_gripper_options *options,
+                                 const struct gmc_gripper **out);
+
+/**
+ * Releases a gripper handle; NULL is fine. Evaluators made from it keep working. Must not be
+ * called twice for one handle.
+ *
+ * # Safety
+ * `gripper` is NULL or a handle from `gmc_gripper_load_urdf` not freed before.
+ */
+void gmc_gripper_free(const struct gmc_gripper *gripper);
+
+/**
+ * Writes the numbers of links, joints and fingers of `gripper` (each output may be NULL).
+ *
+ * # Safety
+ * `gripper` is NULL or a live handle; each output NULL or valid for one `size_t`.
+ */
+GMC_MUST_USE
+gmc_status gmc_gripper_counts(const struct gmc_gripper *gripper,
+                              size_t *out_links,
+                              size_t *out_joints,
+                              size_t *out_fingers);
+
+/**
+ * Copies the name of link `index` into `buffer` (`capacity` bytes, NUL included) and its
+ * length into `*out_length`. `GMC_STATUS_BUFFER_TOO_SMALL` when it does not fit (the length
+ * is still written), `GMC_STATUS_INVALID_ARGUMENT` for an index out of range.
+ *
+ * # Safety
+ * `gripper` is NULL or a live handle; `buffer` valid for `capacity` bytes (or NULL with 0);
+ * `out_length` NULL or valid for one `size_t`.
+ */
+GMC_MUST_USE
+gmc_status gmc_gripper_link_name(const struct gmc_gripper *gripper,
+                                 size_t index,
+                                 char *buffer,
+                                 size_t capacity,
+                                 size_t *out_length);
+
+/**
+ * Copies the name of joint `index` into `buffer`, as `gmc_gripper_link_name` does for links.
+ *
+ * # Safety
+ * As `gmc_gripper_link_name`.
+ */
+GMC_MUST_USE
+gmc_status gmc_gripper_joint_name(const struct gmc_gripper *gripper,
+                                  size_t index,
+                                  char *buffer,
+                                  size_t capacity,
+                                  size_t *out_length);
+
+/**
+ * Describes joint `index` (joints are numbered parents first). `*out` is written only on
+ * success; `GMC_STATUS_INVALID_ARGUMENT` for an index out of range.
+ *
+ * # Safety
+ * `gripper` is NULL or a live handle; `out` NULL or valid for one `gmc_joint_info`.
+ */
+GMC_MUST_USE
+gmc_status gmc_gripper_joint(const struct gmc_gripper *gripper,
+                             size_t index,
+                             struct gmc_joint_info *out);
+
+/**
+ * Fills `params` with the defaults: μ = 0.5, 8 cone edges, torque reference at the origin,
+ * ρ = 1, no torsional friction, the fast method, and `struct_size`.
+ *
+ * # Safety
+ * `params` is NULL or valid for writing one `gmc_gws_params`.
+ */
+GMC_MUST_USE gmc_status gmc_gws_params_default(struct gmc_gws_params *params);
+
+/**
+ * The Grasp Wrench Space quality of `count` contacts (DESIGN §5; the values of GraspIt!,
+ * Dex-Net and RobWork).
+ *
+ * `count = 0` is valid and gives ε = 0; so do fewer than 7 wrenches and rank-deficient sets.
+ * `GMC_STATUS_INVALID_ARGUMENT` names the offending contact index or field: NaN or infinite
+ * values, a zero or non-unit normal (beyond 1e-6), negative friction, fewer than 3 cone edges
+ * with friction, a non-positive torque scale, an unknown method, more than
+ * `GMC_GWS_MAX_WRENCHES` wrenches. `GMC_STATUS_NUMERICAL_ERROR` carries Qhull's message when
+ * the hull fails. `*out` is written only on success. Thread-safe; no state.
+ *
+ * # Safety
+ * `contacts` is valid for `count` contacts (NULL only with `count = 0`); `params` NULL or a
+ * filled `gmc_gws_params`; `out` NULL or valid for one `gmc_gws_result`.
+ */
+GMC_MUST_USE
+gmc_status gmc_gws_evaluate(const struct gmc_contact *contacts,
+                            size_t count,
+                            const struct gmc_gws_params *params,
+                            struct gmc_gws_result *out);
+
+/**
+ * Fills `options` with the defaults (metres) and `struct_size`.
+ *
+ * # Safety
+ * `options` is NULL or valid for writing one `gmc_object_options`.
+ */
+GMC_MUST_USE gmc_status gmc_object_options_default(struct gmc_object_options *options);
+
+/**
+ * Loads an object from a mesh file: STL (ASCII or binary), OBJ (`v x y z r g b` lines and a
+ * missing .mtl are fine) or DAE, by extension. Vertices are welded; a surface that is not
+ * watertight is accepted with a warning (`gmc_object_warning`).
+ *
+ * `GMC_STATUS_IO_ERROR` for a missing or unreadable file, `GMC_STATUS_PARSE_ERROR` for
+ * malformed content or a mesh without triangles, `GMC_STATUS_INVALID_ARGUMENT` for a bad unit
+ * scale; the message names the file. `*out` is written only on success; free it with
+ * `gmc_object_free`.
+ *
+ * # Safety
+ * `path` is NULL or a NUL-terminated string; `options` NULL or filled; `out` NULL or valid
+ * for writing one pointer.
+ */
+GMC_MUST_USE
+gmc_status gmc_object_load_mesh(const char *path,
+                                const struct gmc_object_options *options,
+                                const struct gmc_object **out);
+
+/**
+ * Builds an object from the caller's arrays: `vertex_count` vertices (`3 × vertex_count`
+ * doubles, x y z each) and `triangle_count` triangles (`3 × triangle_count` vertex indices,
+ * counter-clockwise seen from outside), in `options->unit_scale` units. The arrays are copied.
+ *
+ * `GMC_STATUS_INVALID_ARGUMENT` for NaN or infinite coordinates, an index out of range (the
+ * message names the triangle), no triangles, or a bad unit scale. `*out` is written only on
+ * success.
+ *
+ * # Safety
+ * `vertices` is valid for `3 × vertex_count` doubles and `indices` for `3 × triangle_count`
+ * values (each may be NULL with a count of 0); `options` NULL or filled; `out` NULL or valid
+ * for writing one pointer.
+ */
+GMC_MUST_USE
+gmc_status gmc_object_from_triangles(const double *vertices,
+                                     size_t vertex_count,
+                                     const uint32_t *indices,
+                                     size_t triangle_count,
+                                     const struct gmc_object_options *options,
+                                     const struct gmc_object **out);
+
+/**
+ * Releases an object handle; NULL is fine. Evaluators made from it keep working. Must not be
+ * called twice for one handle.
+ *
+ * # Safety
+ * `object` is NULL or a handle from `gmc_object_load_mesh` or `gmc_object_from_triangles`
+ * not freed before.
+ */
+void gmc_object_free(const struct gmc_object *object);
+
+/**
+ * Writes the object's properties into `*out`.
+ *
+ * # Safety
+ * `object` is NULL or a live handle; `out` NULL or valid for one `gmc_object_info`.
+ */
+GMC_MUST_USE
+gmc_status gmc_object_properties(const struct gmc_object *object,
+                                 struct gmc_object_info *out);
+
+/**
+ * Copies warning `index` of the object (below `warning_count`) into `buffer`, as
+ * `gmc_gripper_link_name` copies names.
+ *
+ * # Safety
+ * `object` is NULL or a live handle; `buffer` valid for `capacity` bytes (or NULL with 0);
+ * `out_length` NULL or valid for one `size_t`.
+ */
+GMC_MUST_USE
+gmc_status gmc_object_warning(const struct gmc_object *object,
+                              size_t index,
+                              char *buffer,
+                              size_t capacity,
+                              size_t *out_length);
 
 /**
  * `out = outer ∘ inner`: apply `inner`, then `outer`.
@@ -257,6 +1383,74 @@ gmc_status gmc_pose_from_dual_quaternion(const double *dual_quaternion,
  * `pose` is NULL or valid for one `gmc_pose`; `out` is NULL or valid for 8 doubles.
  */
 GMC_MUST_USE gmc_status gmc_pose_to_dual_quaternion(const struct gmc_pose *pose, double *out);
+
+/**
+ * Fills `*out` with the defaults (see `gmc_sampler_options`), `struct_size` included.
+ *
+ * Returns `GMC_STATUS_NULL_POINTER` for a NULL `out`.
+ *
+ * # Safety
+ * `out` is NULL or valid for writing one `gmc_sampler_options`.
+ */
+GMC_MUST_USE gmc_status gmc_sampler_options_default(struct gmc_sampler_options *out);
+
+/**
+ * Creates a chain over R^`dim` at `start` targeting the log density `target`; `options` may be
+ * NULL for the defaults. Evaluates `target` once, at `start`.
+ *
+ * `start` (`dim` doubles), `target`, `options` and the arrays it points to are read during
+ * the call only: the callback struct is copied. On success `*out` owns the chain until
+ * `gmc_sampler_free`, which calls `target->destroy` once.
+ *
+ * Fails with `GMC_STATUS_NULL_POINTER` (`start`, `target`, `target.evaluate`, `out`, or the
+ * mode array when darting), `GMC_STATUS_INVALID_ARGUMENT` (`dim` 0, a NaN or infinite `start`
+ * component, a struct_size below the first version's, an unknown `algorithm`, an option out
+ * of its domain; the message names the field) or `GMC_STATUS_CALLBACK_FAILED` (the callback
+ * failed at `start`). On failure `*out` is not written and `destroy` is not called.
+ *
+ * # Safety
+ * Each pointer is NULL or valid as described; the callbacks honour `gmc_log_density`.
+ */
+GMC_MUST_USE
+gmc_status gmc_sampler_new_euclidean(size_t dim,
+                                     const double *start,
+                                     const struct gmc_log_density *target,
+                                     const struct gmc_sampler_options *options,
+                                     struct gmc_sampler **out);
+
+/**
+ * Runs the chain: the burn-in first if it has not run yet, then `iterations` iterations,
+ * writing the state after each to `samples[k * dim ..]` (`iterations × dim` doubles,
+ * row-major) unless `samples` is NULL, and the statistics to `*stats` unless it is NULL.
+ * Later calls continue the chain.
+ *
+ * Fails with `GMC_STATUS_NULL_POINTER` (`s`), `GMC_STATUS_INVALID_ARGUMENT` (a `stats`
+ * struct_size below the first version's, `iterations × dim` overflowing), before any work;
+ * `GMC_STATUS_CALLBACK_FAILED` when the callback returned nonzero, NaN or `+INFINITY` (the
+ * message gives the code or value and the iteration) or `GMC_STATUS_NUMERICAL_ERROR` (the
+ * dart covariances could not be estimated); `GMC_STATUS_PANIC` for a poisoned sampler. After
+ * a CALLBACK_FAILED or NUMERICAL_ERROR, as after success, `samples` holds the samples of the
+ * iterations completed and `*stats` is written: `stats->run_iterations` says how many there
+ * are. The chain stays at its last completed state, and a later call retries from there.
+ *
+ * # Safety
+ * `s` is NULL or a live sampler used by this thread alone; `samples` is NULL or valid for
+ * `iterations × dim` doubles; `stats` is NULL or valid for its `struct_size` bytes.
+ */
+GMC_MUST_USE
+gmc_status gmc_sampler_run(struct gmc_sampler *s,
+                           size_t iterations,
+                           double *samples,
+                           struct gmc_sampler_stats *stats);
+
+/**
+ * Frees a sampler and calls its callback's `destroy`; NULL is fine, a poisoned sampler is
+ * freed too. Must not be called twice for one sampler.
+ *
+ * # Safety
+ * `s` is NULL or a live sampler not used by another thread.
+ */
+void gmc_sampler_free(struct gmc_sampler *s);
 
 /**
  * A short, static, NUL-terminated English description of a status code, for logs.

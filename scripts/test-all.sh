@@ -47,6 +47,14 @@ cargo clippy --locked --all-targets -- -D warnings
 step "cargo test (unit, integration, header drift)"
 cargo test --locked
 
+step "long tests in release: GWS fast path vs Qhull on 10,000 sets, sampler statistics, demonstrations"
+cargo test --locked --release --test gws_random -- --ignored
+cargo test --locked --release --test sampler_statistics -- --include-ignored
+cargo test --locked --release --test demonstrations -- --include-ignored
+
+step "benchmarks and examples build (they are run by hand: cargo bench)"
+cargo build --locked --release --benches --examples
+
 cmake_common=(-DGRASPMC_CARGO_TARGET_DIR="$root/target")
 
 step "C/C++ tests with AddressSanitizer and UBSan"

@@ -8,5 +8,23 @@
 //! Units are metres and radians throughout; quaternions are stored `w, x, y, z`.
 #![warn(missing_docs)]
 
+/// Bundled assets: a parallel-jaw gripper URDF and procedural pitcher, pan and plate meshes.
+pub mod assets;
+/// Grasp evaluation: the built-in parry evaluator, callback evaluators, demonstrations.
+pub mod evaluate;
 pub mod ffi;
+/// Triangle meshes: loading STL, OBJ and DAE (welded, scaled, guarded), solid properties, writing.
+pub mod geometry;
+/// Grippers: URDF models, grasp specs and the finger kinematics.
+pub mod gripper;
+/// Kernels with their chart gradients: Gaussian on R^d, dual-quaternion on poses, median heuristic.
+pub mod kernel;
+/// The object to grasp: its welded mesh, parry collision mesh, centre of mass and torque scale.
+pub mod object;
 pub mod pose;
+/// Grasp Wrench Space quality: the Ferrari–Canny ε of a set of contacts.
+pub mod quality;
+/// The samplers: random walk with vMF steps, MCMC Kameleon, Generalized Darting, and the driver.
+pub mod sampler;
+/// State spaces with a chart at every point: Euclidean R^d and rigid poses.
+pub mod space;

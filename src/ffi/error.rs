@@ -45,6 +45,12 @@ pub(crate) fn clear_last_error() {
     LAST_ERROR.with(|last| last.borrow_mut().clear());
 }
 
+/// The last-error message of this thread, for the tests of the ffi layer.
+#[cfg(test)]
+pub(crate) fn last_error_message() -> String {
+    LAST_ERROR.with(|last| last.borrow().clone())
+}
+
 /// The length in bytes, without the terminating NUL, of the last-error message of this thread.
 ///
 /// The message describes the most recent graspmc call on this thread that returned a status

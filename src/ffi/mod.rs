@@ -7,16 +7,52 @@
 
 #[macro_use]
 mod panic;
+mod callback;
 mod error;
+mod evaluator;
+mod gripper;
+mod gws;
+mod handle;
+mod object;
 mod pointer;
 mod pose;
+mod sampler;
+mod shared;
+mod sized_output;
 mod status;
 mod version;
 
 pub use error::{gmc_last_error_length, gmc_last_error_message};
+pub use evaluator::{
+    GMC_CALLBACK_BUFFER_TOO_SMALL, GMC_GRASP_COLLISION, GMC_GRASP_NO_CONTACT, GMC_GRASP_NO_FORCE_CLOSURE,
+    GMC_GRASP_VALID, gmc_contact_callback, gmc_contact_query, gmc_contact_result, gmc_demonstrate,
+    gmc_demonstration, gmc_demonstration_options, gmc_demonstration_options_default, gmc_evaluator,
+    gmc_evaluator_evaluate, gmc_evaluator_free, gmc_evaluator_new_builtin,
+    gmc_evaluator_new_contact_callback, gmc_evaluator_new_quality_callback, gmc_evaluator_options,
+    gmc_evaluator_options_default, gmc_grasp_result, gmc_quality_callback,
+};
+pub use gripper::{
+    GMC_JOINT_CONTINUOUS, GMC_JOINT_FIXED, GMC_JOINT_PRISMATIC, GMC_JOINT_REVOLUTE, gmc_closing_joint,
+    gmc_gripper, gmc_gripper_counts, gmc_gripper_free, gmc_gripper_joint, gmc_gripper_joint_name,
+    gmc_gripper_link_name, gmc_gripper_load_urdf, gmc_gripper_options, gmc_gripper_options_default,
+    gmc_joint_info,
+};
+pub use gws::{
+    GMC_GWS_MAX_WRENCHES, GMC_GWS_METHOD_FAST, GMC_GWS_METHOD_HULL, gmc_contact, gmc_gws_evaluate,
+    gmc_gws_params, gmc_gws_params_default, gmc_gws_result,
+};
+pub use object::{
+    gmc_object, gmc_object_free, gmc_object_from_triangles, gmc_object_info, gmc_object_load_mesh,
+    gmc_object_options, gmc_object_options_default, gmc_object_properties, gmc_object_warning,
+};
 pub use pose::{
     gmc_pose, gmc_pose_compose, gmc_pose_from_dual_quaternion, gmc_pose_from_matrix, gmc_pose_inverse,
     gmc_pose_to_dual_quaternion, gmc_pose_to_matrix, gmc_pose_transform_point,
+};
+pub use sampler::{
+    GMC_ALGORITHM_KAMELEON, GMC_ALGORITHM_RANDOM_WALK, gmc_log_density, gmc_sampler, gmc_sampler_free,
+    gmc_sampler_new_euclidean, gmc_sampler_options, gmc_sampler_options_default, gmc_sampler_run,
+    gmc_sampler_stats,
 };
 pub use status::{gmc_status, gmc_status_str};
 pub use version::{

@@ -51,3 +51,163 @@ impl<T> Output<T> {
         unsafe { self.0.as_ptr().write(value) }
     }
 }
+
+/// Borrows a caller array of `count` values; NULL is fine when `count` is 0.
+///
+/// # Safety
+/// `pointer` is NULL or valid for reading `count` values of `T` during the call.
+pub(crate) unsafe fn read_slice<'a, T>(
+    pointer: *const T,
+    count: usize,
+    argument: &str,
+) -> Result<&'a [T], FfiError> {
+    if count == 0 {
+        return Ok(&[]);
+    }
+    if pointer.is_null() {
+        return Err(FfiError::null_pointer(argument));
+    }
+    // SAFETY: non-null and valid for `count` reads per the caller's contract.
+    Ok(unsafe { std::slice::from_raw_parts(pointer, count) })
+}
+
+/// Borrows a caller's NUL-terminated UTF-8 string.
+///
+/// # Safety
+/// `pointer` is NULL or a NUL-terminated string valid during the call.
+pub(crate) unsafe fn read_str<'a>(
+    pointer: *const std::ffi::c_char,
+    argument: &str,
+) -> Result<&'a str, FfiError> {
+    if pointer.is_null() {
+        return Err(FfiError::null_pointer(argument));
+    }
+    // SAFETY: non-null and NUL-terminated per the caller's contract.
+    unsafe { std::ffi::CStr::from_ptr(pointer) }
+        .to_str()
+        .map_err(|_| FfiError::invalid_argument(argument, "is not valid UTF-8"))
+}
+
+/// A caller's NUL-terminated file path (any bytes but NUL, as the platform allows).
+///
+/// # Safety
+/// As [`read_str`].
+pub(crate) unsafe fn read_path(
+    pointer: *const std::ffi::c_char,
+    argument: &str,
+) -> Result<std::path::PathBuf, FfiError> {
+    use std::os::unix::ffi::OsStrExt;
+    if pointer.is_null() {
+        return Err(FfiError::null_pointer(argument));
+    }
+    // SAFETY: non-null and NUL-terminated per the caller's contract.
+    let bytes = unsafe { std::ffi::CStr::from_ptr(pointer) }.to_bytes();
+    if bytes.is_empty() {
+        return Err(FfiError::invalid_argument(argument, "is an empty path"));
+    }
+    Ok(std::ffi::OsStr::from_bytes(bytes).into())
+}
+
+/// Copies `text` and a NUL into `buffer` of `capacity` bytes, writing its length (without the
+/// NUL) to `out_length` in any case; `Err(BufferTooSmall)` with nothing copied when it does not
+/// fit. `buffer` may be NULL when `capacity` is 0.
+///
+/// # Safety
+/// `buffer` is valid for `capacity` bytes; `out_length` is NULL or valid for one `size_t`.
+pub(crate) unsafe fn write_str(
+    text: &str,
+    buffer: *mut std::ffi::c_char,
+    capacity: usize,
+    out_length: *mut usize,
+) -> Result<(), FfiError> {
+    let out_length = Output::new(out_length, "out_length")?;
+    if buffer.is_null() && capacity > 0 {
+        return Err(FfiError::null_pointer("buffer"));
+    }
+    // SAFETY: per the caller's contract.
+    unsafe { out_length.write(text.len()) };
+    if capacity <= text.len() {
+        return Err(FfiError {
+            status: super::gmc_status::BufferTooSmall,
+            message: format!("the buffer holds {capacity} bytes; {} are needed", text.len() + 1),
+        });
+    }
+    // SAFETY: buffer holds capacity > text.len() bytes per the caller's contract.
+    unsafe {
+        std::ptr::copy_nonoverlapping(text.as_ptr(), buffer.cast::<u8>(), text.len());
+        buffer.add(text.len()).write(0);
+    }
+    Ok(())
+}
+
+/// The `struct_size` a caller declared at the start of a struct, refused when below `minimum`
+/// (the first published layout).
+///
+/// # Safety
+/// `pointer` is non-NULL and valid for reading a `uint32_t`.
+pub(crate) unsafe fn declared_size<T>(
+    pointer: *const T,
+    minimum: usize,
+    argument: &str,
+) -> Result<usize, FfiError> {
+    // SAFETY: every such struct starts with a uint32_t struct_size.
+    let declared = unsafe { pointer.cast::<u32>().read() } as usize;
+    if declared < minimum {
+        return Err(FfiError::invalid_argument(
+            argument,
+            format!(
+                "struct_size {declared} is smaller than the smallest known layout ({minimum} bytes); set it to the \
+                 sizeof of the struct, or fill it with its _default() function"
+            ),
+        ));
+    }
+    Ok(declared)
+}
+
+/// A caller-filled struct that starts with `uint32_t struct_size`: the prefix the caller's
+/// header declared, over `defaults` for the fields it did not know. Sizes below `minimum`
+/// (the first published layout) are refused.
+///
+/// # Safety
+/// `pointer` is NULL or valid for reading `struct_size` bytes.
+pub(crate) unsafe fn read_sized<T: Copy>(
+    pointer: *const T,
+    defaults: T,
+    minimum: usize,
+    argument: &str,
+) -> Result<T, FfiError> {
+    if pointer.is_null() {
+        return Err(FfiError::null_pointer(argument));
+    }
+    // SAFETY: forwarded contract.
+    let declared = unsafe { declared_size(pointer, minimum, argument) }?;
+    let mut value = defaults;
+    let copied = declared.min(std::mem::size_of::<T>());
+    // SAFETY: the caller's struct has `declared` readable bytes; ours has size_of::<T>().
+    unsafe {
+        std::ptr::copy_nonoverlapping(pointer.cast::<u8>(), (&mut value as *mut T).cast::<u8>(), copied);
+    }
+    Ok(value)
+}
+
+/// Writes `T::default()` through a caller's pointer: the body of every `*_default` function.
+///
+/// # Safety
+/// `pointer` is NULL or valid for writing one `T`.
+pub(crate) unsafe fn write_default<T: Default>(pointer: *mut T, argument: &str) -> Result<(), FfiError> {
+    let out = Output::new(pointer, argument)?;
+    // SAFETY: per the caller's contract.
+    unsafe { out.write(T::default()) };
+    Ok(())
+}
+
+/// Item `index` of a list the caller indexes, or `GMC_STATUS_INVALID_ARGUMENT` naming the
+/// list's length.
+pub(crate) fn item_at<'a, T>(items: &'a [T], index: usize, what: &str) -> Result<&'a T, FfiError> {
+    items.get(index).ok_or_else(|| {
+        FfiError::invalid_argument(
+            "index",
+            format!("{index} is not below the {what} count {}", items.len()),
+        )
+    })
+}

@@ -1,0 +1,636 @@
+//! `gmc_evaluator`: the built-in evaluator and the caller's contact and quality callbacks.
+
+use std::ffi::c_void;
+use std::sync::Arc;
+
+use nalgebra::{Unit, Vector3};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use super::callback::Finalizer;
+use super::error::FfiError;
+use super::gmc_status;
+use super::gripper::gmc_gripper;
+use super::gws::{gmc_contact, gmc_gws_params, gws_error, read_gws_params};
+use super::object::gmc_object;
+use super::pointer::{Output, read_sized, read_value, write_default};
+use super::pose::{gmc_pose, read_pose};
+use super::shared::SharedHandle;
+use crate::evaluate::{
+    BuiltinEvaluator, BuiltinOptions, ContactCallbackEvaluator, DemonstrationError, DemonstrationOptions,
+    EvaluateError, GraspEvaluator, GraspStatus, QualityCallbackEvaluator, demonstrate,
+};
+use crate::pose::Pose;
+use crate::quality::{Contact, MAX_WRENCHES};
+
+/// A grasp evaluator: built-in, or the caller's callbacks. Shareable: `gmc_evaluator_evaluate`
+/// may be called from several threads; callback evaluators run one callback at a time.
+pub struct gmc_evaluator {
+    _private: [u8; 0],
+}
+
+/// What the evaluator handle holds.
+pub(crate) struct EvaluatorHandle {
+    pub(crate) evaluator: Arc<dyn GraspEvaluator>,
+}
+
+impl SharedHandle for gmc_evaluator {
+    type Target = EvaluatorHandle;
+}
+
+/// The fingers closed onto the object in force closure (ε > 0).
+pub const GMC_GRASP_VALID: u32 = 0;
+/// The opened gripper at the pose collides with the object.
+pub const GMC_GRASP_COLLISION: u32 = 1;
+/// A finger closed without touching, or fewer than two contacts formed.
+pub const GMC_GRASP_NO_CONTACT: u32 = 2;
+/// Contacts formed but do not hold the object (ε = 0).
+pub const GMC_GRASP_NO_FORCE_CLOSURE: u32 = 3;
+
+/// Returned by a contact callback that needs room for more contacts than `out->capacity`,
+/// after setting `out->count` to the number it needs; graspmc calls it once more with a buffer
+/// that large (up to `GMC_GWS_MAX_WRENCHES` contacts).
+pub const GMC_CALLBACK_BUFFER_TOO_SMALL: i32 = 1;
+
+/// Contacts room offered to a contact callback on its first call.
+const INITIAL_CONTACT_CAPACITY: usize = 64;
+
+fn status_code(status: GraspStatus) -> u32 {
+    match status {
+        GraspStatus::Valid => GMC_GRASP_VALID,
+        GraspStatus::Collision => GMC_GRASP_COLLISION,
+        GraspStatus::NoContact => GMC_GRASP_NO_CONTACT,
+        GraspStatus::NoForceClosure => GMC_GRASP_NO_FORCE_CLOSURE,
+    }
+}
+
+/// The status of an evaluation failure.
+pub(crate) fn evaluate_error(error: EvaluateError) -> FfiError {
+    let status = match &error {
+        EvaluateError::InvalidPose(_) | EvaluateError::InvalidOptions(_) => gmc_status::InvalidArgument,
+        EvaluateError::Quality(gws) => return gws_error(gws.clone()),
+        EvaluateError::Geometry(_) => gmc_status::NumericalError,
+        EvaluateError::CallbackFailed(_) | EvaluateError::CallbackInvalid(_) => gmc_status::CallbackFailed,
+    };
+    FfiError {
+        status,
+        message: error.to_string(),
+    }
+}
+
+/// Settings of the built-in evaluator.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gmc_evaluator_options {
+    /// `sizeof(gmc_evaluator_options)`, set by `gmc_evaluator_options_default`.
+    pub struct_size: u32,
+    /// Friction, cone edges, soft fingers and method; torque reference and scale are taken
+    /// from the object (its centre of mass and ρ).
+    pub gws: gmc_gws_params,
+    /// Contact points within this distance of the object count (metres, >= 0).
+    pub contact_prediction: f64,
+    /// At most this many representative contacts per finger (>= 1).
+    pub contacts_per_finger: u32,
+    /// Scan step of revolute fingers: largest motion of a shape point per step (metres).
+    pub closing_step: f64,
+    /// Bisection tolerance of a revolute finger's impact (metres of motion).
+    pub closing_tolerance: f64,
+}
+
+impl Default for gmc_evaluator_options {
+    fn default() -> Self {
+        let rust = BuiltinOptions::default();
+        gmc_evaluator_options {
+            struct_size: std::mem::size_of::<Self>() as u32,
+            gws: gmc_gws_params::default(),
+            contact_prediction: rust.contact_prediction,
+            contacts_per_finger: rust.contacts_per_finger as u32,
+            closing_step: rust.closing_step,
+            closing_tolerance: rust.closing_tolerance,
+        }
+    }
+}
+
+/// The result of `gmc_evaluator_evaluate`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct gmc_grasp_result {
+    /// `GMC_GRASP_VALID`, `GMC_GRASP_COLLISION`, `GMC_GRASP_NO_CONTACT` or
+    /// `GMC_GRASP_NO_FORCE_CLOSURE`.
+    pub status: u32,
+    /// The quality ε (0 unless valid).
+    pub quality: f64,
+    /// How many contacts the evaluation found (may exceed the buffer's capacity).
+    pub contact_count: usize,
+    /// How many joint values it has (the gripper's joint count; 0 for callback evaluators).
+    pub joint_count: usize,
+}
+
+/// What a contact callback is asked: the grasp pose, gripper frame in the object frame.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gmc_contact_query {
+    /// `sizeof(gmc_contact_query)` of the library; fields beyond what the caller's header
+    /// knows may follow in later versions.
+    pub struct_size: u32,
+    /// The grasp to evaluate.
+    pub grasp: gmc_pose,
+}
+
+/// Where a contact callback writes its contacts.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gmc_contact_result {
+    /// A graspmc-owned buffer of `capacity` contacts, valid during the call only.
+    pub contacts: *mut gmc_contact,
+    /// Its capacity.
+    pub capacity: usize,
+    /// Set by the callback: the contacts written (<= capacity), or the number needed when it
+    /// returns `GMC_CALLBACK_BUFFER_TOO_SMALL`.
+    pub count: usize,
+}
+
+/// A caller's contact evaluation (a simulator closing its fingers).
+///
+/// `evaluate(user_data, query, out)` writes the contacts of `query->grasp` (object frame,
+/// unit normals pointing into the object) into `out->contacts` and sets `out->count`; it
+/// returns 0 on success, `GMC_CALLBACK_BUFFER_TOO_SMALL` to ask for more room, any other value
+/// for a failure (graspmc then returns `GMC_STATUS_CALLBACK_FAILED` with the code in the
+/// message). `query` and `out` are valid during the call only. Calls come one at a time,
+/// never re-entrantly; a callback must not call back into the same evaluator. C++ must catch
+/// every exception inside. `destroy(user_data)` (may be NULL) runs exactly once, when the
+/// evaluator is freed — not when its creation fails.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gmc_contact_callback {
+    /// `sizeof(gmc_contact_callback)`.
+    pub struct_size: u32,
+    /// Passed to `evaluate` and `destroy`.
+    pub user_data: *mut c_void,
+    /// The evaluation (not NULL).
+    pub evaluate: Option<
+        unsafe extern "C" fn(
+            user_data: *mut c_void,
+            query: *const gmc_contact_query,
+            out: *mut gmc_contact_result,
+        ) -> i32,
+    >,
+    /// The finaliser of `user_data`, or NULL.
+    pub destroy: Option<unsafe extern "C" fn(user_data: *mut c_void)>,
+}
+
+/// A caller's quality function.
+///
+/// `evaluate(user_data, grasp, quality)` writes a finite, non-negative quality of `grasp`
+/// (gripper frame in the object frame; 0 = no grasp) and returns 0, or returns nonzero for a
+/// failure (`GMC_STATUS_CALLBACK_FAILED`). NaN, infinite or negative qualities are errors, not
+/// densities. Threading, re-entrancy and `destroy` as for `gmc_contact_callback`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gmc_quality_callback {
+    /// `sizeof(gmc_quality_callback)`.
+    pub struct_size: u32,
+    /// Passed to `evaluate` and `destroy`.
+    pub user_data: *mut c_void,
+    /// The quality function (not NULL).
+    pub evaluate: Option<
+        unsafe extern "C" fn(user_data: *mut c_void, grasp: *const gmc_pose, quality: *mut f64) -> i32,
+    >,
+    /// The finaliser of `user_data`, or NULL.
+    pub destroy: Option<unsafe extern "C" fn(user_data: *mut c_void)>,
+}
+
+/// Refuses a callback struct whose `struct_size` is below the size of its only layout.
+fn callback_struct_size<T>(declared: u32, argument: &str) -> Result<(), FfiError> {
+    if (declared as usize) < std::mem::size_of::<T>() {
+        return Err(FfiError::invalid_argument(
+            argument,
+            format!(
+                "struct_size {declared} is smaller than {} bytes",
+                std::mem::size_of::<T>()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Hands an evaluator to C.
+fn into_evaluator_handle(evaluator: Arc<dyn GraspEvaluator>) -> *const gmc_evaluator {
+    gmc_evaluator::into_handle(Arc::new(EvaluatorHandle { evaluator }))
+}
+
+/// Fills `options` with the built-in evaluator's defaults: μ = 0.5 with 8 cone edges, 0.5 mm
+/// contact prediction, 4 contacts per finger, 1 mm scan steps refined to 1 µm.
+///
+/// # Safety
+/// `options` is NULL or valid for writing one `gmc_evaluator_options`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_evaluator_options_default(options: *mut gmc_evaluator_options) -> gmc_status {
+    // SAFETY: per the contract.
+    ffi_guard!({ unsafe { write_default(options, "options") } })
+}
+
+/// The built-in evaluator of `gripper` on `object` (DESIGN §6), with `options` (NULL = the
+/// defaults). It keeps its own references: the gripper and object handles may be freed first.
+/// `*out` is written only on success; free it with `gmc_evaluator_free`.
+///
+/// # Safety
+/// `gripper` and `object` are NULL or live handles; `options` NULL or filled; `out` NULL or
+/// valid for writing one pointer.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_evaluator_new_builtin(
+    gripper: *const gmc_gripper,
+    object: *const gmc_object,
+    options: *const gmc_evaluator_options,
+    out: *mut *const gmc_evaluator,
+) -> gmc_status {
+    ffi_guard!({
+        let out = Output::new(out, "out")?;
+        // SAFETY: per the contract.
+        let (gripper, object) = unsafe {
+            (
+                gmc_gripper::clone_arc(gripper, "gripper")?,
+                gmc_object::clone_arc(object, "object")?,
+            )
+        };
+        let raw = if options.is_null() {
+            gmc_evaluator_options::default()
+        } else {
+            // SAFETY: per the contract.
+            unsafe {
+                read_sized(
+                    options,
+                    gmc_evaluator_options::default(),
+                    std::mem::size_of::<gmc_evaluator_options>(),
+                    "options",
+                )
+            }?
+        };
+        // SAFETY: the nested params live inside the struct just read.
+        let gws = unsafe { read_gws_params(&raw.gws, "options.gws") }?;
+        let options = BuiltinOptions {
+            gws,
+            contact_prediction: raw.contact_prediction,
+            contacts_per_finger: raw.contacts_per_finger as usize,
+            closing_step: raw.closing_step,
+            closing_tolerance: raw.closing_tolerance,
+        };
+        let evaluator = BuiltinEvaluator::new(gripper, object, options).map_err(evaluate_error)?;
+        // SAFETY: per the contract.
+        unsafe { out.write(into_evaluator_handle(Arc::new(evaluator))) };
+        Ok(())
+    })
+}
+
+/// An evaluator that asks `callback` for the contacts of each grasp and computes ε with
+/// `params` (its torque reference and scale should be the object's centre of mass and ρ;
+/// NULL = `gmc_gws_params_default`). `*callback` is copied. On failure `destroy` is not
+/// called and `*out` is not written.
+///
+/// # Safety
+/// `callback` is NULL or a filled `gmc_contact_callback` whose functions honour its contract;
+/// `params` NULL or filled; `out` NULL or valid for writing one pointer.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_evaluator_new_contact_callback(
+    callback: *const gmc_contact_callback,
+    params: *const gmc_gws_params,
+    out: *mut *const gmc_evaluator,
+) -> gmc_status {
+    ffi_guard!({
+        let out = Output::new(out, "out")?;
+        // SAFETY: per the contract.
+        let callback = unsafe { read_value(callback, "callback") }?;
+        callback_struct_size::<gmc_contact_callback>(callback.struct_size, "callback")?;
+        let evaluate = callback
+            .evaluate
+            .ok_or_else(|| FfiError::null_pointer("callback->evaluate"))?;
+        let gws = if params.is_null() {
+            crate::quality::GwsParams::default()
+        } else {
+            // SAFETY: per the contract.
+            unsafe { read_gws_params(params, "params") }?
+        };
+        gws.validate().map_err(gws_error)?;
+        let foreign = Finalizer::new(callback.destroy, callback.user_data);
+        let mut buffer = vec![gmc_contact::default(); INITIAL_CONTACT_CAPACITY];
+        let contacts_of = move |grasp: &Pose, contacts: &mut Vec<Contact>| -> Result<(), EvaluateError> {
+            let query = gmc_contact_query {
+                struct_size: std::mem::size_of::<gmc_contact_query>() as u32,
+                grasp: (*grasp).into(),
+            };
+            let call = |buffer: &mut Vec<gmc_contact>| {
+                let mut result = gmc_contact_result {
+                    contacts: buffer.as_mut_ptr(),
+                    capacity: buffer.len(),
+                    count: 0,
+                };
+                // SAFETY: the caller's function, with the arguments its contract describes.
+                let code = unsafe { evaluate(foreign.user_data(), &query, &mut result) };
+                (code, result.count)
+            };
+            let (mut code, mut count) = call(&mut buffer);
+            if code == GMC_CALLBACK_BUFFER_TOO_SMALL && count > buffer.len() && count <= MAX_WRENCHES {
+                buffer.resize(count, gmc_contact::default());
+                (code, count) = call(&mut buffer);
+            }
+            match code {
+                0 if count <= buffer.len() => {
+                    contacts.extend(buffer[..count].iter().map(|c| Contact::from(*c)));
+                    Ok(())
+                }
+                0 => Err(EvaluateError::CallbackInvalid(format!(
+                    "reported {count} contacts in a buffer of {}",
+                    buffer.len()
+                ))),
+                GMC_CALLBACK_BUFFER_TOO_SMALL => Err(EvaluateError::CallbackInvalid(format!(
+                    "asked for room for {count} contacts (offered {}, at most {MAX_WRENCHES})",
+                    buffer.len()
+                ))),
+                failure => Err(EvaluateError::CallbackFailed(failure)),
+            }
+        };
+        let evaluator = ContactCallbackEvaluator::new(contacts_of, gws).map_err(evaluate_error)?;
+        // SAFETY: per the contract.
+        unsafe { out.write(into_evaluator_handle(Arc::new(evaluator))) };
+        Ok(())
+    })
+}
+
+/// An evaluator whose quality is `callback`'s. `*callback` is copied. On failure `destroy` is
+/// not called and `*out` is not written.
+///
+/// # Safety
+/// `callback` is NULL or a filled `gmc_quality_callback` whose functions honour its contract;
+/// `out` NULL or valid for writing one pointer.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_evaluator_new_quality_callback(
+    callback: *const gmc_quality_callback,
+    out: *mut *const gmc_evaluator,
+) -> gmc_status {
+    ffi_guard!({
+        let out = Output::new(out, "out")?;
+        // SAFETY: per the contract.
+        let callback = unsafe { read_value(callback, "callback") }?;
+        callback_struct_size::<gmc_quality_callback>(callback.struct_size, "callback")?;
+        let evaluate = callback
+            .evaluate
+            .ok_or_else(|| FfiError::null_pointer("callback->evaluate"))?;
+        let foreign = Finalizer::new(callback.destroy, callback.user_data);
+        let quality_of = move |grasp: &Pose| -> Result<f64, EvaluateError> {
+            let grasp: gmc_pose = (*grasp).into();
+            let mut quality = f64::NAN;
+            // SAFETY: the caller's function, with the arguments its contract describes.
+            match unsafe { evaluate(foreign.user_data(), &grasp, &mut quality) } {
+                0 => Ok(quality),
+                failure => Err(EvaluateError::CallbackFailed(failure)),
+            }
+        };
+        let evaluator = QualityCallbackEvaluator::new(quality_of);
+        // SAFETY: per the contract.
+        unsafe { out.write(into_evaluator_handle(Arc::new(evaluator))) };
+        Ok(())
+    })
+}
+
+/// Releases an evaluator handle; NULL is fine. A callback evaluator's `destroy` runs when the
+/// last reference (this handle, or a learner made from it) goes. Must not be called twice.
+///
+/// # Safety
+/// `evaluator` is NULL or a handle from a `gmc_evaluator_new_*` not freed before.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn gmc_evaluator_free(evaluator: *const gmc_evaluator) {
+    // SAFETY: per the contract.
+    ffi_guard!((), { unsafe { gmc_evaluator::free(evaluator) } })
+}
+
+/// Evaluates the grasp `grasp` (gripper frame in the object frame).
+///
+/// Writes the verdict into `*out`; up to `contact_capacity` contacts into `contacts` and up
+/// to `joint_capacity` final joint values into `joint_values` (either buffer may be NULL with
+/// capacity 0; `out->contact_count` and `out->joint_count` give the full counts, so a larger
+/// buffer can be offered next time). `GMC_STATUS_CALLBACK_FAILED` when a callback fails or
+/// returns unusable data, `GMC_STATUS_NUMERICAL_ERROR` for a Qhull failure; outputs are
+/// written only on success.
+///
+/// # Safety
+/// `evaluator` is NULL or a live handle; `grasp` NULL or valid; `out` NULL or valid for one
+/// `gmc_grasp_result`; `contacts` valid for `contact_capacity` contacts; `joint_values` for
+/// `joint_capacity` doubles.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_evaluator_evaluate(
+    evaluator: *const gmc_evaluator,
+    grasp: *const gmc_pose,
+    out: *mut gmc_grasp_result,
+    contacts: *mut gmc_contact,
+    contact_capacity: usize,
+    joint_values: *mut f64,
+    joint_capacity: usize,
+) -> gmc_status {
+    ffi_guard!({
+        let out = Output::new(out, "out")?;
+        if contacts.is_null() && contact_capacity > 0 {
+            return Err(FfiError::null_pointer("contacts"));
+        }
+        if joint_values.is_null() && joint_capacity > 0 {
+            return Err(FfiError::null_pointer("joint_values"));
+        }
+        // SAFETY: per the contract.
+        let (handle, grasp) = unsafe {
+            (
+                gmc_evaluator::borrow(evaluator, "evaluator")?,
+                read_pose(grasp, "grasp")?,
+            )
+        };
+        let evaluation = handle.evaluator.evaluate(&grasp).map_err(evaluate_error)?;
+        for (index, contact) in evaluation.contacts.iter().take(contact_capacity).enumerate() {
+            // SAFETY: index < contact_capacity, valid per the contract.
+            unsafe { contacts.add(index).write(contact.into()) };
+        }
+        for (index, value) in evaluation.joint_values.iter().take(joint_capacity).enumerate() {
+            // SAFETY: index < joint_capacity, valid per the contract.
+            unsafe { joint_values.add(index).write(*value) };
+        }
+        let result = gmc_grasp_result {
+            status: status_code(evaluation.status),
+            quality: evaluation.quality,
+            contact_count: evaluation.contacts.len(),
+            joint_count: evaluation.joint_values.len(),
+        };
+        // SAFETY: per the contract.
+        unsafe { out.write(result) };
+        Ok(())
+    })
+}
+
+/// The search of `gmc_demonstrate` (see `DemonstrationOptions` in the Rust docs).
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gmc_demonstration_options {
+    /// `sizeof(gmc_demonstration_options)`, set by `gmc_demonstration_options_default`.
+    pub struct_size: u32,
+    /// Seed of the surface-point draws; the same seed gives the same demonstrations.
+    pub seed: u64,
+    /// Demonstrations wanted.
+    pub count: usize,
+    /// The gripper's approach axis in its own frame.
+    pub approach_axis: [f64; 3],
+    /// Largest tilt of the approach direction from the inward normal (radians).
+    pub max_tilt: f64,
+    /// Rings of tilted directions (0 = along the normal only).
+    pub tilt_rings: u32,
+    /// Directions per ring.
+    pub ring_directions: u32,
+    /// Roll angles about the approach direction.
+    pub rolls: u32,
+    /// Nearest position of the gripper frame along the approach, from the surface point
+    /// (metres; negative = outside).
+    pub min_depth: f64,
+    /// Farthest position.
+    pub max_depth: f64,
+    /// Positions tried between them, ends included.
+    pub depth_steps: u32,
+    /// Smallest distance between two demonstrations (metres).
+    pub min_separation: f64,
+    /// Surface points tried before giving up.
+    pub max_surface_points: usize,
+}
+
+impl Default for gmc_demonstration_options {
+    fn default() -> Self {
+        let rust = DemonstrationOptions::default();
+        gmc_demonstration_options {
+            struct_size: std::mem::size_of::<Self>() as u32,
+            seed: 0,
+            count: rust.count,
+            approach_axis: rust.approach_axis.into_inner().into(),
+            max_tilt: rust.max_tilt,
+            tilt_rings: rust.tilt_rings as u32,
+            ring_directions: rust.ring_directions as u32,
+            rolls: rust.rolls as u32,
+            min_depth: rust.depth_range.0,
+            max_depth: rust.depth_range.1,
+            depth_steps: rust.depth_steps as u32,
+            min_separation: rust.min_separation,
+            max_surface_points: rust.max_surface_points,
+        }
+    }
+}
+
+/// A demonstrated grasp.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gmc_demonstration {
+    /// The grasp, gripper frame in the object frame.
+    pub pose: gmc_pose,
+    /// Its quality ε.
+    pub quality: f64,
+    /// The surface point it was searched from (object frame).
+    pub surface_point: [f64; 3],
+}
+
+/// Fills `options` with the defaults of `gmc_demonstrate`: 5 demonstrations 2 cm apart, seed
+/// 0, approach +z, tilts up to 40° in 2 rings of 6, 8 rolls, depths −2 to +1 cm in 4 steps, up
+/// to 400 surface points.
+///
+/// # Safety
+/// `options` is NULL or valid for writing one `gmc_demonstration_options`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_demonstration_options_default(
+    options: *mut gmc_demonstration_options,
+) -> gmc_status {
+    // SAFETY: per the contract.
+    ffi_guard!({ unsafe { write_default(options, "options") } })
+}
+
+/// Makes demonstrations as the paper does in simulation: from surface points of `object`,
+/// the valid grasp of highest ε over approach directions, rolls and depths, judged by
+/// `evaluator`.
+///
+/// Writes up to `capacity` demonstrations into `out` and their number into `*out_count`. When
+/// the surface points run out first, fewer than `options->count` are written and the call
+/// still succeeds: check `*out_count`. Deterministic for a given seed.
+///
+/// # Safety
+/// `evaluator` and `object` are NULL or live handles; `options` NULL or filled; `out` valid
+/// for `capacity` demonstrations; `out_count` NULL or valid for one `size_t`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_demonstrate(
+    evaluator: *const gmc_evaluator,
+    object: *const gmc_object,
+    options: *const gmc_demonstration_options,
+    out: *mut gmc_demonstration,
+    capacity: usize,
+    out_count: *mut usize,
+) -> gmc_status {
+    ffi_guard!({
+        let out_count = Output::new(out_count, "out_count")?;
+        if out.is_null() && capacity > 0 {
+            return Err(FfiError::null_pointer("out"));
+        }
+        // SAFETY: per the contract.
+        let (handle, object) = unsafe {
+            (
+                gmc_evaluator::borrow(evaluator, "evaluator")?,
+                gmc_object::borrow(object, "object")?,
+            )
+        };
+        let raw = if options.is_null() {
+            gmc_demonstration_options::default()
+        } else {
+            // SAFETY: per the contract.
+            unsafe {
+                read_sized(
+                    options,
+                    gmc_demonstration_options::default(),
+                    std::mem::size_of::<gmc_demonstration_options>(),
+                    "options",
+                )
+            }?
+        };
+        let axis = Vector3::from(raw.approach_axis);
+        let approach_axis = Unit::try_new(axis, 1e-9)
+            .filter(|_| axis.iter().all(|v| v.is_finite()))
+            .ok_or_else(|| {
+                FfiError::invalid_argument("options.approach_axis", "must be finite and non-zero")
+            })?;
+        let options = DemonstrationOptions {
+            count: raw.count,
+            approach_axis,
+            max_tilt: raw.max_tilt,
+            tilt_rings: raw.tilt_rings as usize,
+            ring_directions: raw.ring_directions as usize,
+            rolls: raw.rolls as usize,
+            depth_range: (raw.min_depth, raw.max_depth),
+            depth_steps: raw.depth_steps as usize,
+            min_separation: raw.min_separation,
+            max_surface_points: raw.max_surface_points,
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(raw.seed);
+        let found = match demonstrate(handle.evaluator.as_ref(), object, &options, &mut rng) {
+            Ok(found) | Err(DemonstrationError::TooFew { found, .. }) => found,
+            Err(DemonstrationError::Evaluate(error)) => return Err(evaluate_error(error)),
+            Err(DemonstrationError::InvalidOptions(reason)) => {
+                return Err(FfiError::invalid_argument("options", reason));
+            }
+        };
+        for (index, demo) in found.iter().take(capacity).enumerate() {
+            let demonstration = gmc_demonstration {
+                pose: demo.pose.into(),
+                quality: demo.quality,
+                surface_point: demo.surface_point.into(),
+            };
+            // SAFETY: index < capacity, valid per the contract.
+            unsafe { out.add(index).write(demonstration) };
+        }
+        // SAFETY: per the contract.
+        unsafe { out_count.write(found.len().min(capacity)) };
+        Ok(())
+    })
+}

@@ -1,0 +1,387 @@
+//! `gmc_gripper`: a gripper loaded from URDF with its grasp spec.
+
+use std::ffi::c_char;
+use std::sync::Arc;
+
+use super::error::FfiError;
+use super::gmc_status;
+use super::pointer::{
+    Output, item_at, read_path, read_sized, read_slice, read_str, write_default, write_str,
+};
+use super::shared::SharedHandle;
+use crate::gripper::{ClosingJoint, FingerSpec, GraspSpec, Gripper, GripperError, JointKind, UrdfOptions};
+
+/// A gripper: its URDF model and grasp spec. Immutable and shareable between threads; an
+/// evaluator made from it keeps its own reference, so it may be freed at any time.
+pub struct gmc_gripper {
+    _private: [u8; 0],
+}
+
+impl SharedHandle for gmc_gripper {
+    type Target = Gripper;
+}
+
+/// One joint of a finger in a grasp spec given through `gmc_gripper_options`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gmc_closing_joint {
+    /// The URDF joint name (UTF-8, NUL-terminated).
+    pub joint: *const c_char,
+    /// Which finger it belongs to (0-based; joints of one finger close together).
+    pub finger: u32,
+    /// Its value with the gripper open.
+    pub open: f64,
+    /// Its value with the finger fully closed.
+    pub closed: f64,
+}
+
+/// How to load a gripper: mesh search paths and the grasp spec.
+///
+/// The spec comes from, in this order: `closing_joints` when `closing_joint_count > 0` (with
+/// `frame_link` and `approach_axis`), else the TOML sidecar `spec_path` when not NULL, else the
+/// default of a prismatic parallel-jaw gripper (each prismatic joint a finger, the TCP-like
+/// link as frame, approach +z).
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gmc_gripper_options {
+    /// `sizeof(gmc_gripper_options)`, set by `gmc_gripper_options_default`.
+    pub struct_size: u32,
+    /// Folders searched for `package://` and relative mesh URIs after the URDF's folder.
+    pub search_paths: *const *const c_char,
+    /// Number of `search_paths`.
+    pub search_path_count: usize,
+    /// A TOML grasp-spec file, or NULL.
+    pub spec_path: *const c_char,
+    /// The gripper-frame link of an inline spec (required with `closing_joints`).
+    pub frame_link: *const c_char,
+    /// The approach axis of an inline spec, gripper frame.
+    pub approach_axis: [f64; 3],
+    /// The joints of an inline spec, or NULL.
+    pub closing_joints: *const gmc_closing_joint,
+    /// Number of `closing_joints`; 0 = no inline spec.
+    pub closing_joint_count: usize,
+}
+
+impl Default for gmc_gripper_options {
+    fn default() -> Self {
+        Self {
+            struct_size: std::mem::size_of::<Self>() as u32,
+            search_paths: std::ptr::null(),
+            search_path_count: 0,
+            spec_path: std::ptr::null(),
+            frame_link: std::ptr::null(),
+            approach_axis: [0.0, 0.0, 1.0],
+            closing_joints: std::ptr::null(),
+            closing_joint_count: 0,
+        }
+    }
+}
+
+/// A joint of a loaded gripper, as `gmc_gripper_joint` reports it.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gmc_joint_info {
+    /// `GMC_JOINT_FIXED`, `GMC_JOINT_PRISMATIC`, `GMC_JOINT_REVOLUTE` or `GMC_JOINT_CONTINUOUS`.
+    pub kind: u32,
+    /// Lower limit (−infinity for continuous and fixed joints).
+    pub lower: f64,
+    /// Upper limit (+infinity for continuous and fixed joints).
+    pub upper: f64,
+    /// Index of the joint it follows (`mimic`), or -1.
+    pub mimic_leader: i64,
+    /// The mimic multiplier (1 without mimic).
+    pub mimic_multiplier: f64,
+    /// The mimic offset (0 without mimic).
+    pub mimic_offset: f64,
+    /// Index of the parent link.
+    pub parent_link: usize,
+    /// Index of the child link.
+    pub child_link: usize,
+}
+
+/// A fixed joint.
+pub const GMC_JOINT_FIXED: u32 = 0;
+/// A prismatic joint.
+pub const GMC_JOINT_PRISMATIC: u32 = 1;
+/// A revolute joint.
+pub const GMC_JOINT_REVOLUTE: u32 = 2;
+/// A continuous joint.
+pub const GMC_JOINT_CONTINUOUS: u32 = 3;
+
+/// The first published layout of `gmc_gripper_options`: every field up to `closing_joint_count`.
+const GRIPPER_OPTIONS_MINIMUM: usize = std::mem::size_of::<gmc_gripper_options>();
+
+/// The `FfiError` of a gripper load failure: `GMC_STATUS_IO_ERROR` for unreachable files,
+/// `GMC_STATUS_PARSE_ERROR` for malformed content, `GMC_STATUS_INVALID_ARGUMENT` for a spec
+/// that does not fit.
+pub(crate) fn gripper_error(error: GripperError) -> FfiError {
+    let status = if error.is_io() {
+        gmc_status::IoError
+    } else if matches!(error.kind, crate::gripper::GripperErrorKind::BadSpec(_)) {
+        gmc_status::InvalidArgument
+    } else {
+        gmc_status::ParseError
+    };
+    FfiError {
+        status,
+        message: error.to_string(),
+    }
+}
+
+/// The inline spec of the options, if any.
+///
+/// # Safety
+/// The pointers of `options` are valid as documented on `gmc_gripper_options`.
+unsafe fn inline_spec(options: &gmc_gripper_options) -> Result<Option<GraspSpec>, FfiError> {
+    // SAFETY: per the contract.
+    let joints = unsafe {
+        read_slice(
+            options.closing_joints,
+            options.closing_joint_count,
+            "options.closing_joints",
+        )
+    }?;
+    if joints.is_empty() {
+        return Ok(None);
+    }
+    // SAFETY: per the contract.
+    let frame_link = unsafe { read_str(options.frame_link, "options.frame_link") }?.to_owned();
+    let mut fingers: Vec<FingerSpec> = Vec::new();
+    for (index, joint) in joints.iter().enumerate() {
+        let argument = format!("options.closing_joints[{index}].joint");
+        // SAFETY: per the contract.
+        let name = unsafe { read_str(joint.joint, &argument) }?.to_owned();
+        let finger = joint.finger as usize;
+        if finger > fingers.len() {
+            return Err(FfiError::invalid_argument(
+                &format!("options.closing_joints[{index}].finger"),
+                format!(
+                    "finger {finger} skips finger {}: number the fingers 0, 1, 2, ...",
+                    fingers.len()
+                ),
+            ));
+        }
+        if finger == fingers.len() {
+            fingers.push(FingerSpec {
+                name: format!("finger {finger}"),
+                joints: Vec::new(),
+            });
+        }
+        fingers[finger].joints.push(ClosingJoint {
+            joint: name,
+            open: joint.open,
+            closed: joint.closed,
+        });
+    }
+    Ok(Some(GraspSpec {
+        frame_link,
+        approach_axis: options.approach_axis,
+        fingers,
+    }))
+}
+
+/// Fills `options` with the defaults: no search paths, no spec (the parallel-jaw default),
+/// approach axis +z, and `struct_size`.
+///
+/// # Safety
+/// `options` is NULL or valid for writing one `gmc_gripper_options`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_gripper_options_default(options: *mut gmc_gripper_options) -> gmc_status {
+    // SAFETY: per the contract.
+    ffi_guard!({ unsafe { write_default(options, "options") } })
+}
+
+/// Loads a gripper from the URDF file `path` with `options` (NULL = the defaults).
+///
+/// Meshes (STL, OBJ, DAE) are resolved against the URDF's folder, then the search paths.
+/// Errors name the file and the element: `GMC_STATUS_IO_ERROR` for a missing URDF or mesh file
+/// or an unknown package, `GMC_STATUS_PARSE_ERROR` for malformed XML, a mesh without
+/// triangles, a joint tree with a loop or two roots, `GMC_STATUS_INVALID_ARGUMENT` for a grasp
+/// spec that does not fit the gripper. `*out` is written only on success; free it with
+/// `gmc_gripper_free`.
+///
+/// # Safety
+/// `path` is NULL or a NUL-terminated string; `options` NULL or a filled
+/// `gmc_gripper_options`; `out` NULL or valid for writing one pointer.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_gripper_load_urdf(
+    path: *const c_char,
+    options: *const gmc_gripper_options,
+    out: *mut *const gmc_gripper,
+) -> gmc_status {
+    ffi_guard!({
+        let out = Output::new(out, "out")?;
+        // SAFETY: per the contract.
+        let path = unsafe { read_path(path, "path") }?;
+        let options = if options.is_null() {
+            gmc_gripper_options::default()
+        } else {
+            // SAFETY: per the contract.
+            unsafe {
+                read_sized(
+                    options,
+                    gmc_gripper_options::default(),
+                    GRIPPER_OPTIONS_MINIMUM,
+                    "options",
+                )
+            }?
+        };
+        // SAFETY: per the contract.
+        let search_paths = unsafe {
+            read_slice(
+                options.search_paths,
+                options.search_path_count,
+                "options.search_paths",
+            )
+        }?
+        .iter()
+        .enumerate()
+        // SAFETY: per the contract.
+        .map(|(index, path)| unsafe { read_path(*path, &format!("options.search_paths[{index}]")) })
+        .collect::<Result<Vec<_>, _>>()?;
+        // SAFETY: per the contract.
+        let spec = match unsafe { inline_spec(&options) }? {
+            Some(spec) => Some(spec),
+            None if !options.spec_path.is_null() => {
+                // SAFETY: per the contract.
+                let spec_path = unsafe { read_path(options.spec_path, "options.spec_path") }?;
+                Some(GraspSpec::from_toml_file(&spec_path).map_err(gripper_error)?)
+            }
+            None => None,
+        };
+        let gripper =
+            Gripper::from_urdf_file(&path, spec, &UrdfOptions { search_paths }).map_err(gripper_error)?;
+        // SAFETY: per the contract.
+        unsafe { out.write(gmc_gripper::into_handle(Arc::new(gripper))) };
+        Ok(())
+    })
+}
+
+/// Releases a gripper handle; NULL is fine. Evaluators made from it keep working. Must not be
+/// called twice for one handle.
+///
+/// # Safety
+/// `gripper` is NULL or a handle from `gmc_gripper_load_urdf` not freed before.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn gmc_gripper_free(gripper: *const gmc_gripper) {
+    // SAFETY: per the contract.
+    ffi_guard!((), { unsafe { gmc_gripper::free(gripper) } })
+}
+
+/// Writes the numbers of links, joints and fingers of `gripper` (each output may be NULL).
+///
+/// # Safety
+/// `gripper` is NULL or a live handle; each output NULL or valid for one `size_t`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_gripper_counts(
+    gripper: *const gmc_gripper,
+    out_links: *mut usize,
+    out_joints: *mut usize,
+    out_fingers: *mut usize,
+) -> gmc_status {
+    ffi_guard!({
+        // SAFETY: per the contract.
+        let gripper = unsafe { gmc_gripper::borrow(gripper, "gripper") }?;
+        let counts = [
+            gripper.model().links().len(),
+            gripper.model().joints().len(),
+            gripper.fingers().len(),
+        ];
+        for (pointer, count) in [out_links, out_joints, out_fingers].into_iter().zip(counts) {
+            if !pointer.is_null() {
+                // SAFETY: non-null and valid per the contract.
+                unsafe { pointer.write(count) };
+            }
+        }
+        Ok(())
+    })
+}
+
+/// Copies the name of link `index` into `buffer` (`capacity` bytes, NUL included) and its
+/// length into `*out_length`. `GMC_STATUS_BUFFER_TOO_SMALL` when it does not fit (the length
+/// is still written), `GMC_STATUS_INVALID_ARGUMENT` for an index out of range.
+///
+/// # Safety
+/// `gripper` is NULL or a live handle; `buffer` valid for `capacity` bytes (or NULL with 0);
+/// `out_length` NULL or valid for one `size_t`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_gripper_link_name(
+    gripper: *const gmc_gripper,
+    index: usize,
+    buffer: *mut c_char,
+    capacity: usize,
+    out_length: *mut usize,
+) -> gmc_status {
+    ffi_guard!({
+        // SAFETY: per the contract.
+        let gripper = unsafe { gmc_gripper::borrow(gripper, "gripper") }?;
+        let link = item_at(gripper.model().links(), index, "link")?;
+        // SAFETY: per the contract.
+        unsafe { write_str(&link.name, buffer, capacity, out_length) }
+    })
+}
+
+/// Copies the name of joint `index` into `buffer`, as `gmc_gripper_link_name` does for links.
+///
+/// # Safety
+/// As `gmc_gripper_link_name`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_gripper_joint_name(
+    gripper: *const gmc_gripper,
+    index: usize,
+    buffer: *mut c_char,
+    capacity: usize,
+    out_length: *mut usize,
+) -> gmc_status {
+    ffi_guard!({
+        // SAFETY: per the contract.
+        let gripper = unsafe { gmc_gripper::borrow(gripper, "gripper") }?;
+        let joint = item_at(gripper.model().joints(), index, "joint")?;
+        // SAFETY: per the contract.
+        unsafe { write_str(&joint.name, buffer, capacity, out_length) }
+    })
+}
+
+/// Describes joint `index` (joints are numbered parents first). `*out` is written only on
+/// success; `GMC_STATUS_INVALID_ARGUMENT` for an index out of range.
+///
+/// # Safety
+/// `gripper` is NULL or a live handle; `out` NULL or valid for one `gmc_joint_info`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_gripper_joint(
+    gripper: *const gmc_gripper,
+    index: usize,
+    out: *mut gmc_joint_info,
+) -> gmc_status {
+    ffi_guard!({
+        let out = Output::new(out, "out")?;
+        // SAFETY: per the contract.
+        let gripper = unsafe { gmc_gripper::borrow(gripper, "gripper") }?;
+        let joint = item_at(gripper.model().joints(), index, "joint")?;
+        let kind = match joint.kind {
+            JointKind::Fixed => GMC_JOINT_FIXED,
+            JointKind::Prismatic => GMC_JOINT_PRISMATIC,
+            JointKind::Revolute => GMC_JOINT_REVOLUTE,
+            JointKind::Continuous => GMC_JOINT_CONTINUOUS,
+        };
+        let info = gmc_joint_info {
+            kind,
+            lower: joint.limits.0,
+            upper: joint.limits.1,
+            mimic_leader: joint.mimic.map_or(-1, |m| m.leader as i64),
+            mimic_multiplier: joint.mimic.map_or(1.0, |m| m.multiplier),
+            mimic_offset: joint.mimic.map_or(0.0, |m| m.offset),
+            parent_link: joint.parent,
+            child_link: joint.child,
+        };
+        // SAFETY: per the contract.
+        unsafe { out.write(info) };
+        Ok(())
+    })
+}

@@ -1,0 +1,259 @@
+//! `gmc_object`: the object to grasp, from a mesh file or from the caller's arrays.
+
+use std::ffi::c_char;
+use std::sync::Arc;
+
+use super::error::FfiError;
+use super::gmc_status;
+use super::pointer::{Output, item_at, read_path, read_sized, read_slice, write_default, write_str};
+use super::shared::SharedHandle;
+use crate::geometry::{MeshErrorKind, TriangleMesh};
+use crate::object::{GraspObject, ObjectError, ObjectOptions};
+
+/// An object to grasp: its welded surface, collision mesh and mass properties. Immutable and
+/// shareable between threads; evaluators keep their own reference.
+pub struct gmc_object {
+    _private: [u8; 0],
+}
+
+impl SharedHandle for gmc_object {
+    type Target = GraspObject;
+}
+
+/// How to read an object mesh.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gmc_object_options {
+    /// `sizeof(gmc_object_options)`, set by `gmc_object_options_default`.
+    pub struct_size: u32,
+    /// Metres per mesh unit: 1 (default) for metres, 0.001 for millimetres.
+    pub unit_scale: f64,
+}
+
+impl Default for gmc_object_options {
+    fn default() -> Self {
+        gmc_object_options {
+            struct_size: std::mem::size_of::<Self>() as u32,
+            unit_scale: ObjectOptions::default().unit_scale,
+        }
+    }
+}
+
+/// What `gmc_object_properties` reports (object frame, metres).
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gmc_object_info {
+    /// Vertices after welding.
+    pub vertex_count: usize,
+    /// Triangles after dropping degenerate ones.
+    pub triangle_count: usize,
+    /// Whether the surface is closed and consistently oriented.
+    pub watertight: bool,
+    /// The enclosed volume (m³); NAN when the surface is not watertight.
+    pub volume: f64,
+    /// Centre of mass of the enclosed solid (or of the surface area when not watertight): the
+    /// torque reference of the grasp quality.
+    pub center_of_mass: [f64; 3],
+    /// ρ, the largest distance from the centre of mass to the surface: the torque scale.
+    pub torque_scale: f64,
+    /// Lower corner of the axis-aligned bounds.
+    pub bounds_min: [f64; 3],
+    /// Upper corner of the axis-aligned bounds.
+    pub bounds_max: [f64; 3],
+    /// How many warnings `gmc_object_warning` has (e.g. "not watertight").
+    pub warning_count: usize,
+}
+
+fn options_of(options: *const gmc_object_options) -> Result<ObjectOptions, FfiError> {
+    let raw = if options.is_null() {
+        gmc_object_options::default()
+    } else {
+        // SAFETY: the exported functions' contracts make `options` a filled struct.
+        unsafe {
+            read_sized(
+                options,
+                gmc_object_options::default(),
+                std::mem::size_of::<gmc_object_options>(),
+                "options",
+            )
+        }?
+    };
+    Ok(ObjectOptions {
+        unit_scale: raw.unit_scale,
+    })
+}
+
+/// The status of an object failure: unreadable files are I/O errors, bad content parse
+/// errors, a bad unit scale or caller array an invalid argument.
+fn object_error(error: ObjectError, from_arrays: bool) -> FfiError {
+    let status = match &error {
+        ObjectError::Mesh(mesh) => match mesh.kind() {
+            MeshErrorKind::Read(_) | MeshErrorKind::Write(_) => gmc_status::IoError,
+            _ if from_arrays => gmc_status::InvalidArgument,
+            _ => gmc_status::ParseError,
+        },
+        ObjectError::InvalidUnitScale(_) => gmc_status::InvalidArgument,
+        ObjectError::CollisionMesh(_) => gmc_status::ParseError,
+    };
+    FfiError {
+        status,
+        message: error.to_string(),
+    }
+}
+
+/// Fills `options` with the defaults (metres) and `struct_size`.
+///
+/// # Safety
+/// `options` is NULL or valid for writing one `gmc_object_options`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_object_options_default(options: *mut gmc_object_options) -> gmc_status {
+    // SAFETY: per the contract.
+    ffi_guard!({ unsafe { write_default(options, "options") } })
+}
+
+/// Loads an object from a mesh file: STL (ASCII or binary), OBJ (`v x y z r g b` lines and a
+/// missing .mtl are fine) or DAE, by extension. Vertices are welded; a surface that is not
+/// watertight is accepted with a warning (`gmc_object_warning`).
+///
+/// `GMC_STATUS_IO_ERROR` for a missing or unreadable file, `GMC_STATUS_PARSE_ERROR` for
+/// malformed content or a mesh without triangles, `GMC_STATUS_INVALID_ARGUMENT` for a bad unit
+/// scale; the message names the file. `*out` is written only on success; free it with
+/// `gmc_object_free`.
+///
+/// # Safety
+/// `path` is NULL or a NUL-terminated string; `options` NULL or filled; `out` NULL or valid
+/// for writing one pointer.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_object_load_mesh(
+    path: *const c_char,
+    options: *const gmc_object_options,
+    out: *mut *const gmc_object,
+) -> gmc_status {
+    ffi_guard!({
+        let out = Output::new(out, "out")?;
+        // SAFETY: per the contract.
+        let path = unsafe { read_path(path, "path") }?;
+        let object = GraspObject::load(&path, &options_of(options)?).map_err(|e| object_error(e, false))?;
+        // SAFETY: per the contract.
+        unsafe { out.write(gmc_object::into_handle(Arc::new(object))) };
+        Ok(())
+    })
+}
+
+/// Builds an object from the caller's arrays: `vertex_count` vertices (`3 × vertex_count`
+/// doubles, x y z each) and `triangle_count` triangles (`3 × triangle_count` vertex indices,
+/// counter-clockwise seen from outside), in `options->unit_scale` units. The arrays are copied.
+///
+/// `GMC_STATUS_INVALID_ARGUMENT` for NaN or infinite coordinates, an index out of range (the
+/// message names the triangle), no triangles, or a bad unit scale. `*out` is written only on
+/// success.
+///
+/// # Safety
+/// `vertices` is valid for `3 × vertex_count` doubles and `indices` for `3 × triangle_count`
+/// values (each may be NULL with a count of 0); `options` NULL or filled; `out` NULL or valid
+/// for writing one pointer.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_object_from_triangles(
+    vertices: *const f64,
+    vertex_count: usize,
+    indices: *const u32,
+    triangle_count: usize,
+    options: *const gmc_object_options,
+    out: *mut *const gmc_object,
+) -> gmc_status {
+    ffi_guard!({
+        let out = Output::new(out, "out")?;
+        let too_many =
+            |argument: &str| FfiError::invalid_argument(argument, "count overflows the address space");
+        let vertex_values = vertex_count
+            .checked_mul(3)
+            .ok_or_else(|| too_many("vertex_count"))?;
+        let index_values = triangle_count
+            .checked_mul(3)
+            .ok_or_else(|| too_many("triangle_count"))?;
+        // SAFETY: per the contract.
+        let (vertices, indices) = unsafe {
+            (
+                read_slice(vertices, vertex_values, "vertices")?,
+                read_slice(indices, index_values, "indices")?,
+            )
+        };
+        let options = options_of(options)?;
+        let mesh = TriangleMesh::from_arrays(vertices, indices).map_err(|e| object_error(e.into(), true))?;
+        let object = GraspObject::from_mesh(mesh, &options).map_err(|e| object_error(e, true))?;
+        // SAFETY: per the contract.
+        unsafe { out.write(gmc_object::into_handle(Arc::new(object))) };
+        Ok(())
+    })
+}
+
+/// Releases an object handle; NULL is fine. Evaluators made from it keep working. Must not be
+/// called twice for one handle.
+///
+/// # Safety
+/// `object` is NULL or a handle from `gmc_object_load_mesh` or `gmc_object_from_triangles`
+/// not freed before.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn gmc_object_free(object: *const gmc_object) {
+    // SAFETY: per the contract.
+    ffi_guard!((), { unsafe { gmc_object::free(object) } })
+}
+
+/// Writes the object's properties into `*out`.
+///
+/// # Safety
+/// `object` is NULL or a live handle; `out` NULL or valid for one `gmc_object_info`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_object_properties(
+    object: *const gmc_object,
+    out: *mut gmc_object_info,
+) -> gmc_status {
+    ffi_guard!({
+        let out = Output::new(out, "out")?;
+        // SAFETY: per the contract.
+        let object = unsafe { gmc_object::borrow(object, "object") }?;
+        let bounds = object.bounds();
+        let info = gmc_object_info {
+            vertex_count: object.mesh().vertices().len(),
+            triangle_count: object.mesh().triangles().len(),
+            watertight: object.topology().is_watertight(),
+            volume: object.volume().unwrap_or(f64::NAN),
+            center_of_mass: object.center_of_mass().into(),
+            torque_scale: object.torque_scale(),
+            bounds_min: bounds.min.into(),
+            bounds_max: bounds.max.into(),
+            warning_count: object.warnings().len(),
+        };
+        // SAFETY: per the contract.
+        unsafe { out.write(info) };
+        Ok(())
+    })
+}
+
+/// Copies warning `index` of the object (below `warning_count`) into `buffer`, as
+/// `gmc_gripper_link_name` copies names.
+///
+/// # Safety
+/// `object` is NULL or a live handle; `buffer` valid for `capacity` bytes (or NULL with 0);
+/// `out_length` NULL or valid for one `size_t`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_object_warning(
+    object: *const gmc_object,
+    index: usize,
+    buffer: *mut c_char,
+    capacity: usize,
+    out_length: *mut usize,
+) -> gmc_status {
+    ffi_guard!({
+        // SAFETY: per the contract.
+        let object = unsafe { gmc_object::borrow(object, "object") }?;
+        let warning = item_at(object.warnings(), index, "warning")?;
+        // SAFETY: per the contract.
+        unsafe { write_str(warning, buffer, capacity, out_length) }
+    })
+}

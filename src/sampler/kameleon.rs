@@ -1,0 +1,491 @@
+//! MCMC Kameleon (kernel adaptive Metropolis–Hastings, Sejdinovic et al. 2014) on the chart of
+//! a state space, with the exact proposal ratio of DESIGN §4.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use nalgebra::{DMatrix, DMatrixView, DVector};
+use rand::Rng;
+
+use super::centred_gaussian::CentredGaussian;
+use super::chain_state::metropolis_accept;
+use super::{ChainState, LocalStepInfo, LogDensity, ParamError, StepError, TargetError};
+use crate::kernel::Kernel;
+use crate::space::StateSpace;
+
+/// The subsample size `n` of the paper.
+pub const DEFAULT_SUBSAMPLE_SIZE: usize = 100;
+
+/// The acceptance rate the scale `ν` is learnt towards during burn-in.
+pub const TARGET_ACCEPTANCE: f64 = 0.234;
+
+/// `ν = 2.38/√d`, the default scale of the kernel term.
+pub fn default_scale(dimension: usize) -> f64 {
+    2.38 / (dimension.max(1) as f64).sqrt()
+}
+
+/// How MCMC Kameleon is set up; the [`Sampler`](super::Sampler) applies it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct KameleonParams {
+    /// `γ`, one standard deviation per chart coordinate: `R(x)` has `diag(γ²)` added, which
+    /// keeps it positive definite and the chain exploring. On poses `(γ_p, γ_p, γ_p, γ_r, γ_r,
+    /// γ_r)`, metres then radians.
+    pub noise: DVector<f64>,
+    /// `ν`, the scale of the kernel term `ν² MᵀHM`.
+    pub scale: f64,
+    /// `n`, the number of points in the subsample `z`.
+    pub subsample_size: usize,
+    /// Whether the kernel's width is set by the median heuristic
+    /// ([`median_heuristic_width`](crate::kernel::median_heuristic_width)) whenever the
+    /// subsample is drawn; `false` keeps the width the kernel was built with.
+    pub median_heuristic: bool,
+    /// Whether `ν` is learnt during burn-in (Robbins–Monro on `log ν` towards an acceptance
+    /// rate of [`TARGET_ACCEPTANCE`]).
+    pub learn_scale: bool,
+}
+
+impl KameleonParams {
+    /// On R^d: the same `γ` for every coordinate, `ν = 2.38/√d`, `n = 100`, the median
+    /// heuristic, `ν` fixed.
+    pub fn euclidean(dimension: usize, noise: f64) -> Self {
+        Self::with_noise(DVector::from_element(dimension, noise))
+    }
+
+    /// On poses: `γ_p` metres for the position, `γ_r` radians for the rotation, the other
+    /// values as [`KameleonParams::euclidean`].
+    pub fn pose(position_noise: f64, rotation_noise: f64) -> Self {
+        Self::with_noise(DVector::from_fn(6, |i, _| {
+            if i < 3 { position_noise } else { rotation_noise }
+        }))
+    }
+
+    fn with_noise(noise: DVector<f64>) -> Self {
+        Self {
+            scale: default_scale(noise.len()),
+            noise,
+            subsample_size: DEFAULT_SUBSAMPLE_SIZE,
+            median_heuristic: true,
+            learn_scale: false,
+        }
+    }
+}
+
+/// Every change of a [`Kameleon`]'s subsample, scale or kernel takes a fresh number from here,
+/// so a cached `R(x)` is never used with the wrong ones, whichever sampler made it.
+static NEXT_GENERATION: AtomicU64 = AtomicU64::new(1);
+
+fn next_generation() -> u64 {
+    NEXT_GENERATION.fetch_add(1, Ordering::Relaxed)
+}
+
+/// The MCMC Kameleon proposal on a state space: `δ ~ N(0, R(x))`, `x* = x ⊕ δ`, with
+/// `R(x) = diag(γ²) + ν² S² MᵀHM S²`, row `i` of `M` being `2 ∇_δ k(x ⊕ δ, z_i)|₀`,
+/// `H = I − 11ᵀ/n` and `S` the units in which the kernel measures the chart coordinates
+/// ([`Kernel::chart_unit`]; `S = I` on R^d).
+///
+/// A draw with `δ` outside the chart (`|δ_r| ≥ π`) is a rejection. The reverse move from `x*`
+/// is exactly `−δ` and the chart's reference-measure densities cancel, so
+/// `log α = log π(x*) − log π(x) + log N(−δ; 0, R(x*)) − log N(δ; 0, R(x))`.
+///
+/// [`Kameleon::step`] takes `&self`: while the subsample is fixed it is a true MH kernel. The
+/// driver changes the subsample, `ν` and the kernel width during burn-in only.
+#[derive(Clone, Debug)]
+pub struct Kameleon<S: StateSpace, K> {
+    space: S,
+    kernel: K,
+    noise_variances: DVector<f64>,
+    scale: f64,
+    subsample: Vec<S::Point>,
+    generation: u64,
+}
+
+/// The state after a Kameleon step, and what the step did.
+pub type KameleonStep<P> = (KameleonState<P>, LocalStepInfo<P>);
+
+/// A Kameleon chain's state: the chain and, cached, the proposal `N(0, R(x))` at its point.
+#[derive(Clone, Debug)]
+pub struct KameleonState<P> {
+    /// The point and its log density.
+    pub chain: ChainState<P>,
+    proposal: Option<CachedProposal>,
+}
+
+#[derive(Clone, Debug)]
+struct CachedProposal {
+    generation: u64,
+    gaussian: CentredGaussian,
+}
+
+impl<P> KameleonState<P> {
+    /// A state with nothing cached (`R(x)` is computed at the next step).
+    pub fn new(chain: ChainState<P>) -> Self {
+        Self {
+            chain,
+            proposal: None,
+        }
+    }
+}
+
+impl<S: StateSpace, K: Kernel<S::Point>> Kameleon<S, K> {
+    /// The proposal with noise `γ` (one standard deviation per chart coordinate, each finite
+    /// and positive), scale `ν` (finite, positive) and an empty subsample (which makes it a
+    /// Gaussian random walk `N(0, diag(γ²))` until [`Kameleon::set_subsample`]).
+    pub fn new(space: S, kernel: K, noise: &DVector<f64>, scale: f64) -> Result<Self, ParamError> {
+        if noise.len() != space.dimension() {
+            return Err(ParamError::new(
+                "noise",
+                format!(
+                    "has {} entries for a {}-dimensional space",
+                    noise.len(),
+                    space.dimension()
+                ),
+            ));
+        }
+        if let Some(bad) = noise.iter().find(|g| !(g.is_finite() && **g > 0.0)) {
+            return Err(ParamError::new(
+                "noise",
+                format!("must be finite and positive, not {bad}"),
+            ));
+        }
+        check_scale(scale)?;
+        Ok(Self {
+            space,
+            kernel,
+            noise_variances: noise.map(|g| g * g),
+            scale,
+            subsample: Vec::new(),
+            generation: next_generation(),
+        })
+    }
+
+    /// The state space.
+    pub fn space(&self) -> &S {
+        &self.space
+    }
+
+    /// The kernel, with its current width.
+    pub fn kernel(&self) -> &K {
+        &self.kernel
+    }
+
+    /// `ν`.
+    pub fn scale(&self) -> f64 {
+        self.scale
+    }
+
+    /// The subsample `z`.
+    pub fn subsample(&self) -> &[S::Point] {
+        &self.subsample
+    }
+
+    /// Replaces the subsample `z`.
+    pub fn set_subsample(&mut self, subsample: Vec<S::Point>) {
+        self.subsample = subsample;
+        self.generation = next_generation();
+    }
+
+    /// Sets `ν`.
+    ///
+    /// # Panics
+    /// If `scale` is not finite and positive.
+    pub fn set_scale(&mut self, scale: f64) {
+        if let Err(error) = check_scale(scale) {
+            panic!("{error}");
+        }
+        self.scale = scale;
+        self.generation = next_generation();
+    }
+
+    /// Sets the kernel's width.
+    ///
+    /// # Panics
+    /// If `width` is not finite and positive.
+    pub fn set_kernel_width(&mut self, width: f64) {
+        self.kernel.set_width(width);
+        self.generation = next_generation();
+    }
+
+    /// `R(x) = diag(γ²) + ν² S² MᵀHM S²`, with `MᵀHM` the Gram matrix of the column-centred `M`
+    /// (`O(n d²)`) and `S` the kernel's [`chart_unit`](Kernel::chart_unit)s (the identity for
+    /// the Gaussian kernel: then this is DESIGN §4's `diag(γ²) + ν² MᵀHM` exactly).
+    pub fn proposal_covariance(&self, x: &S::Point) -> DMatrix<f64> {
+        let dimension = self.space.dimension();
+        let count = self.subsample.len();
+        // The gradients row by row (`rows[i * d + j]`), times the squared units S² of the
+        // kernel's coordinates, and their column sums.
+        let unit_squares: Vec<f64> = (0..dimension)
+            .map(|j| self.kernel.chart_unit(j).powi(2))
+            .collect();
+        let scaled = unit_squares.iter().any(|s| *s != 1.0);
+        let mut rows = vec![0.0; count * dimension];
+        let mut sums = vec![0.0; dimension];
+        if count > 0 {
+            for (row, z) in rows.chunks_exact_mut(dimension).zip(&self.subsample) {
+                self.kernel.gradient(x, z, row);
+                if scaled {
+                    row.iter_mut().zip(&unit_squares).for_each(|(v, s)| *v *= s);
+                }
+                sums.iter_mut().zip(row.iter()).for_each(|(sum, v)| *sum += v);
+            }
+            let means: Vec<f64> = sums.iter().map(|sum| sum / count as f64).collect();
+            for row in rows.chunks_exact_mut(dimension) {
+                row.iter_mut().zip(&means).for_each(|(v, mean)| *v -= mean);
+            }
+        }
+        // M = 2 · gradients, so ν² S²MᵀHMS² = 4ν² GᵀG for the scaled centred gradients G. The
+        // row-major buffer is Gᵀ column-major; the product is a GEMM that nalgebra hands to
+        // matrixmultiply, which picks AVX/FMA kernels at run time.
+        let transposed = DMatrixView::from_slice(&rows, dimension, count);
+        let centred = DMatrixView::from_slice_with_strides(&rows, count, dimension, dimension, 1);
+        let mut covariance = DMatrix::zeros(dimension, dimension);
+        covariance.gemm(4.0 * self.scale * self.scale, &transposed, &centred, 0.0);
+        for a in 0..dimension {
+            for b in 0..a {
+                covariance[(b, a)] = covariance[(a, b)];
+            }
+            covariance[(a, a)] += self.noise_variances[a];
+        }
+        covariance
+    }
+
+    /// The state at `point`: evaluates the target there.
+    pub fn init<T: LogDensity<S::Point> + ?Sized>(
+        &self,
+        point: S::Point,
+        target: &T,
+    ) -> Result<KameleonState<S::Point>, TargetError> {
+        Ok(KameleonState::new(ChainState::at(point, target)?))
+    }
+
+    /// One Kameleon MH step from `state`.
+    ///
+    /// Fails with [`StepError::Numerical`] when `R(x)` at the current point cannot be factored
+    /// (only possible for extreme `γ` against `ν`), and with [`StepError::Target`] when the
+    /// target fails; the chain then stays at `state`. A proposal `x*` outside the support, or
+    /// whose `R(x*)` cannot be factored, is rejected: the chain then targets π restricted to
+    /// where `R` is positive definite numerically, which is everywhere for sane parameters.
+    pub fn step<R, T>(
+        &self,
+        rng: &mut R,
+        state: &KameleonState<S::Point>,
+        target: &T,
+    ) -> Result<KameleonStep<S::Point>, StepError>
+    where
+        R: Rng + ?Sized,
+        T: LogDensity<S::Point> + ?Sized,
+    {
+        let forward = match &state.proposal {
+            Some(cached) if cached.generation == self.generation => cached.gaussian.clone(),
+            _ => self.gaussian_at(&state.chain.point).ok_or_else(|| {
+                StepError::Numerical(
+                    "the Kameleon proposal covariance R(x) at the current state is not positive definite"
+                        .to_owned(),
+                )
+            })?,
+        };
+        let delta = forward.sample(rng);
+        let stay = |forward: CentredGaussian, info| {
+            let kept = KameleonState {
+                chain: state.chain.clone(),
+                proposal: Some(CachedProposal {
+                    generation: self.generation,
+                    gaussian: forward,
+                }),
+            };
+            (kept, info)
+        };
+        if !self.space.in_chart_domain(&delta) {
+            return Ok(stay(forward, LocalStepInfo::outside_chart()));
+        }
+        let candidate = ChainState::at(self.space.retract(&state.chain.point, &delta), target)?;
+        let rejected = |candidate| LocalStepInfo {
+            proposal: Some(candidate),
+            acceptance_probability: 0.0,
+            accepted: false,
+        };
+        if candidate.log_density == f64::NEG_INFINITY {
+            return Ok(stay(forward, rejected(candidate)));
+        }
+        let Some(reverse) = self.gaussian_at(&candidate.point) else {
+            return Ok(stay(forward, rejected(candidate)));
+        };
+        let log_ratio = candidate.log_density - state.chain.log_density + reverse.log_density(&-&delta)
+            - forward.log_density(&delta);
+        let (accepted, acceptance_probability) = metropolis_accept(log_ratio, rng);
+        let info = LocalStepInfo {
+            proposal: Some(candidate.clone()),
+            acceptance_probability,
+            accepted,
+        };
+        if accepted {
+            let moved = KameleonState {
+                chain: candidate,
+                proposal: Some(CachedProposal {
+                    generation: self.generation,
+                    gaussian: reverse,
+                }),
+            };
+            Ok((moved, info))
+        } else {
+            Ok(stay(forward, info))
+        }
+    }
+
+    fn gaussian_at(&self, x: &S::Point) -> Option<CentredGaussian> {
+        CentredGaussian::new(self.proposal_covariance(x))
+    }
+}
+
+fn check_scale(scale: f64) -> Result<(), ParamError> {
+    if scale.is_finite() && scale > 0.0 {
+        Ok(())
+    } else {
+        Err(ParamError::new(
+            "proposal_scale",
+            format!("must be finite and positive, not {scale}"),
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::GaussianKernel;
+    use crate::space::EuclideanSpace;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    fn point(values: &[f64]) -> DVector<f64> {
+        DVector::from_column_slice(values)
+    }
+
+    fn kameleon() -> Kameleon<EuclideanSpace, GaussianKernel> {
+        let mut kameleon = Kameleon::new(
+            EuclideanSpace::new(2),
+            GaussianKernel::new(1.5),
+            &point(&[0.3, 0.2]),
+            0.9,
+        )
+        .unwrap();
+        kameleon.set_subsample(vec![point(&[0.0, 0.0]), point(&[1.0, 0.5]), point(&[-0.5, 2.0])]);
+        kameleon
+    }
+
+    #[test]
+    fn proposal_covariance_matches_a_direct_computation() {
+        let kameleon = kameleon();
+        let x = point(&[0.2, 0.4]);
+        // Direct: M rows 2∇k, H = I − 11ᵀ/n, R = diag(γ²) + ν² MᵀHM.
+        let kernel = GaussianKernel::new(1.5);
+        let mut m = DMatrix::zeros(3, 2);
+        for (i, z) in kameleon.subsample().iter().enumerate() {
+            let mut g = [0.0; 2];
+            kernel.gradient(&x, z, &mut g);
+            m[(i, 0)] = 2.0 * g[0];
+            m[(i, 1)] = 2.0 * g[1];
+        }
+        let h = DMatrix::identity(3, 3) - DMatrix::from_element(3, 3, 1.0 / 3.0);
+        let expected = DMatrix::from_diagonal(&point(&[0.09, 0.04])) + m.transpose() * h * m * 0.81;
+        assert!((kameleon.proposal_covariance(&x) - expected).amax() < 1e-14);
+    }
+
+    #[test]
+    fn on_poses_the_covariance_is_taken_in_the_kernels_length_unit() {
+        use crate::kernel::DualQuaternionKernel;
+        use crate::pose::{Pose, TranslationWeight};
+        use crate::space::PoseSpace;
+        use nalgebra::{UnitQuaternion, Vector3};
+        let translation = TranslationWeight {
+            weight: 0.1,
+            length_unit: 0.01,
+        };
+        let kernel = DualQuaternionKernel::new(translation, 0.7);
+        let noise = DVector::from_vec(vec![0.002, 0.002, 0.002, 0.05, 0.05, 0.05]);
+        let mut kameleon = Kameleon::new(PoseSpace, kernel, &noise, 0.5).unwrap();
+        let pose = |x: f64, angle: f64| {
+            Pose::new(
+                Vector3::new(x, 0.5 * x, -x),
+                UnitQuaternion::from_axis_angle(&Vector3::y_axis(), angle),
+            )
+        };
+        kameleon.set_subsample(vec![
+            pose(0.0, 0.0),
+            pose(0.01, 0.3),
+            pose(-0.02, -0.2),
+            pose(0.005, 1.0),
+        ]);
+        let x = pose(0.003, 0.1);
+        // Direct: R = diag(γ²) + ν² S² MᵀHM S², S = diag(u, u, u, 1, 1, 1).
+        let mut m = DMatrix::zeros(4, 6);
+        for (i, z) in kameleon.subsample().iter().enumerate() {
+            let mut g = [0.0; 6];
+            kernel.gradient(&x, z, &mut g);
+            for j in 0..6 {
+                m[(i, j)] = 2.0 * g[j];
+            }
+        }
+        let h = DMatrix::identity(4, 4) - DMatrix::from_element(4, 4, 0.25);
+        let s2 = DMatrix::from_diagonal(&DVector::from_vec(vec![1e-4, 1e-4, 1e-4, 1.0, 1.0, 1.0]));
+        let noise_variances = DMatrix::from_diagonal(&noise.map(|g| g * g));
+        let expected = noise_variances + &s2 * m.transpose() * h * m * &s2 * 0.25;
+        let actual = kameleon.proposal_covariance(&x);
+        assert!(
+            (&actual - &expected).amax() < 1e-12 * expected.amax(),
+            "{actual} vs {expected}"
+        );
+        // Translation steps of millimetres to centimetres, not metres.
+        assert!((0..3).all(|j| actual[(j, j)].sqrt() < 0.05), "{actual}");
+    }
+
+    #[test]
+    fn the_acceptance_probability_is_the_exact_kameleon_ratio() {
+        let kameleon = kameleon();
+        let target = |x: &DVector<f64>| -0.5 * (x[0] * x[0] + 4.0 * x[1] * x[1]);
+        let state = kameleon.init(point(&[0.2, 0.4]), &target).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(601);
+        let mut replay = rng.clone();
+        let (_, info) = kameleon.step(&mut rng, &state, &target).unwrap();
+        // Replay the draw of δ and recompute log α from its definition.
+        let forward = CentredGaussian::new(kameleon.proposal_covariance(&state.chain.point)).unwrap();
+        let delta = forward.sample(&mut replay);
+        let candidate = &state.chain.point + &delta;
+        let reverse = CentredGaussian::new(kameleon.proposal_covariance(&candidate)).unwrap();
+        let log_alpha = target(&candidate) - target(&state.chain.point) + reverse.log_density(&-&delta)
+            - forward.log_density(&delta);
+        let proposal = info.proposal.unwrap();
+        assert!((proposal.point - candidate).norm() < 1e-15);
+        assert!((info.acceptance_probability - log_alpha.min(0.0).exp()).abs() < 1e-14);
+        // The proposal ratio is not 1 here: the kernel term makes R depend on the point.
+        assert!((reverse.log_density(&-&delta) - forward.log_density(&delta)).abs() > 1e-3);
+    }
+
+    #[test]
+    fn changing_the_subsample_invalidates_the_cached_covariance() {
+        let mut kameleon = kameleon();
+        let target = |x: &DVector<f64>| -0.5 * x.norm_squared();
+        let mut rng = ChaCha8Rng::seed_from_u64(602);
+        let state = kameleon.init(point(&[0.0, 0.0]), &target).unwrap();
+        let (state, _) = kameleon.step(&mut rng, &state, &target).unwrap();
+        let cached = state.proposal.as_ref().unwrap().gaussian.factor().clone();
+        kameleon.set_subsample(vec![point(&[0.0, 0.0]), point(&[3.0, 0.0])]);
+        let mut a = rng.clone();
+        let mut b = rng.clone();
+        let (_, after_change) = kameleon.step(&mut a, &state, &target).unwrap();
+        let fresh = KameleonState::new(state.chain.clone());
+        let (_, recomputed) = kameleon.step(&mut b, &fresh, &target).unwrap();
+        assert_eq!(after_change, recomputed);
+        let current = CentredGaussian::new(kameleon.proposal_covariance(&state.chain.point)).unwrap();
+        assert!((current.factor() - cached).amax() > 1e-6);
+    }
+
+    #[test]
+    fn bad_parameters_are_refused_by_name() {
+        let space = EuclideanSpace::new(2);
+        let kernel = GaussianKernel::new(1.0);
+        let error = Kameleon::new(space, kernel, &point(&[0.1]), 1.0).unwrap_err();
+        assert_eq!(error.parameter, "noise");
+        let error = Kameleon::new(space, kernel, &point(&[0.1, 0.0]), 1.0).unwrap_err();
+        assert_eq!(error.parameter, "noise");
+        let error = Kameleon::new(space, kernel, &point(&[0.1, 0.1]), f64::NAN).unwrap_err();
+        assert_eq!(error.parameter, "proposal_scale");
+    }
+}
