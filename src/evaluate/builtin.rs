@@ -264,16 +264,6 @@ impl GraspEvaluator for BuiltinEvaluator {
             return Ok(GraspEvaluation::rejected(GraspStatus::NoContact, joint_values));
         }
         let result = quality::evaluate(&contacts, &self.options.gws)?;
-        let status = if result.epsilon > 0.0 {
-            GraspStatus::Valid
-        } else {
-            GraspStatus::NoForceClosure
-        };
-        Ok(GraspEvaluation {
-            status,
-            quality: result.epsilon,
-            contacts,
-            joint_values,
-        })
+        Ok(GraspEvaluation::scored(result.epsilon, contacts, joint_values))
     }
 }

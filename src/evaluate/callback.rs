@@ -78,17 +78,7 @@ where
             quality::GwsError::Hull(_) => EvaluateError::Quality(error),
             invalid => EvaluateError::CallbackInvalid(format!("returned unusable contacts: {invalid}")),
         })?;
-        let status = if result.epsilon > 0.0 {
-            GraspStatus::Valid
-        } else {
-            GraspStatus::NoForceClosure
-        };
-        Ok(GraspEvaluation {
-            status,
-            quality: result.epsilon,
-            contacts,
-            joint_values: Vec::new(),
-        })
+        Ok(GraspEvaluation::scored(result.epsilon, contacts, Vec::new()))
     }
 }
 
@@ -120,16 +110,6 @@ where
                 "returned the quality {quality}; a quality must be finite and non-negative"
             )));
         }
-        let status = if quality > 0.0 {
-            GraspStatus::Valid
-        } else {
-            GraspStatus::NoForceClosure
-        };
-        Ok(GraspEvaluation {
-            status,
-            quality,
-            contacts: Vec::new(),
-            joint_values: Vec::new(),
-        })
+        Ok(GraspEvaluation::scored(quality, Vec::new(), Vec::new()))
     }
 }

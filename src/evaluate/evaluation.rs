@@ -34,6 +34,22 @@ pub struct GraspEvaluation {
 }
 
 impl GraspEvaluation {
+    /// An evaluation with a quality: [`GraspStatus::Valid`] when it is positive, else
+    /// [`GraspStatus::NoForceClosure`].
+    pub fn scored(quality: f64, contacts: Vec<Contact>, joint_values: Vec<f64>) -> Self {
+        let status = if quality > 0.0 {
+            GraspStatus::Valid
+        } else {
+            GraspStatus::NoForceClosure
+        };
+        Self {
+            status,
+            quality,
+            contacts,
+            joint_values,
+        }
+    }
+
     /// An evaluation that ended before any quality was computed.
     pub fn rejected(status: GraspStatus, joint_values: Vec<f64>) -> Self {
         Self {
