@@ -384,12 +384,7 @@ fn support_max(wrenches: &[Wrench], direction: &Wrench) -> (usize, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn cross_polytope(shift: Wrench) -> Vec<Wrench> {
-        (0..12)
-            .map(|i| Wrench::ith(i / 2, if i % 2 == 0 { 1.0 } else { -1.0 }) + shift)
-            .collect()
-    }
+    use crate::quality::fixtures::cross_polytope;
 
     /// Symmetric corral (a segment through the origin): no simplex of the cross-polytope's
     /// vertices holds the origin in its interior, yet the expansion reaches ε = 1/√6.

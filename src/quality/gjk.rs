@@ -113,12 +113,7 @@ fn support_min(wrenches: &[Wrench], direction: &Wrench) -> (usize, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn cross_polytope(shift: Wrench) -> Vec<Wrench> {
-        (0..12)
-            .map(|i| Wrench::ith(i / 2, if i % 2 == 0 { 1.0 } else { -1.0 }) + shift)
-            .collect()
-    }
+    use crate::quality::fixtures::cross_polytope;
 
     #[test]
     fn interior_origin_is_touching_with_a_corral_around_it() {

@@ -71,9 +71,7 @@ mod tests {
     /// 1/√6, volume 2⁶/6! = 4/45.
     #[test]
     fn cross_polytope_matches_closed_form() {
-        let points: Vec<Wrench> = (0..12)
-            .map(|i| Wrench::ith(i / 2, if i % 2 == 0 { 1.0 } else { -1.0 }))
-            .collect();
+        let points = crate::quality::fixtures::cross_polytope(Wrench::zeros());
         let hull = qhull_hull(&points).unwrap();
         assert_eq!(hull.facet_count, 64);
         assert!((hull.min_signed_distance - 1.0 / 6f64.sqrt()).abs() < 1e-14);

@@ -22,6 +22,8 @@
 mod affine;
 mod epa;
 mod error;
+#[cfg(test)]
+mod fixtures;
 mod gjk;
 mod gws;
 mod hull;
