@@ -20,7 +20,7 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use graspmc::evaluate::{
     BuiltinEvaluator, BuiltinOptions, DemonstrationOptions, GraspEvaluator, GraspStatus, demonstrate,
 };
-use graspmc::gripper::{Gripper, GripperModel, UrdfOptions};
+use graspmc::gripper::{Gripper, UrdfOptions};
 use graspmc::object::{GraspObject, ObjectOptions};
 use graspmc::pose::{ChartVector, Pose};
 use graspmc::quality::{self, Contact};
@@ -146,15 +146,7 @@ fn franka_on_ycb_pitcher(c: &mut Criterion) {
 }
 
 fn bundled_gripper_on_bundled_pitcher(c: &mut Criterion) {
-    let model = GripperModel::from_urdf_str(
-        graspmc::assets::PARALLEL_JAW_URDF,
-        "parallel_jaw.urdf",
-        Path::new("."),
-        &UrdfOptions::default(),
-    )
-    .expect("the bundled gripper loads");
-    let gripper =
-        Gripper::new(model, None, "parallel_jaw.urdf").expect("the bundled gripper has a default spec");
+    let gripper = graspmc::assets::parallel_jaw_gripper().expect("the bundled gripper loads");
     let object = Arc::new(
         GraspObject::from_mesh(graspmc::assets::pitcher(), &ObjectOptions::default())
             .expect("the pitcher builds"),

@@ -19,6 +19,8 @@ pub mod geometry;
 pub mod gripper;
 /// Kernels with their chart gradients: Gaussian on R^d, dual-quaternion on poses, median heuristic.
 pub mod kernel;
+/// The grasp learner: the rough sketch, the chain on grasp poses, the learned grasps.
+pub mod learner;
 /// The object to grasp: its welded mesh, parry collision mesh, centre of mass and torque scale.
 pub mod object;
 pub mod pose;

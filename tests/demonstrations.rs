@@ -4,14 +4,13 @@
 
 mod mesh_support;
 
-use std::path::Path;
 use std::sync::Arc;
 
 use graspmc::evaluate::{
     BuiltinEvaluator, BuiltinOptions, DemonstrationOptions, GraspEvaluator, GraspStatus, demonstrate,
 };
 use graspmc::geometry::TriangleMesh;
-use graspmc::gripper::{Gripper, GripperModel, UrdfOptions};
+use graspmc::gripper::{Gripper, UrdfOptions};
 use graspmc::object::{GraspObject, ObjectOptions};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -56,14 +55,7 @@ fn five_demonstrations(name: &str, gripper: Gripper, object: GraspObject, seed: 
 }
 
 fn bundled_gripper() -> Gripper {
-    let model = GripperModel::from_urdf_str(
-        graspmc::assets::PARALLEL_JAW_URDF,
-        "parallel_jaw.urdf",
-        Path::new("."),
-        &UrdfOptions::default(),
-    )
-    .unwrap();
-    Gripper::new(model, None, "parallel_jaw.urdf").unwrap()
+    graspmc::assets::parallel_jaw_gripper().unwrap()
 }
 
 fn bundled(mesh: TriangleMesh) -> GraspObject {

@@ -1,6 +1,10 @@
 //! The bundled parallel-jaw gripper: a URDF of boxes, and the names and values a grasp spec
 //! needs to use it.
 
+use std::path::Path;
+
+use crate::gripper::{Gripper, GripperError, GripperModel, UrdfOptions};
+
 /// The bundled parallel-jaw gripper's URDF (only box geometry: no mesh files needed).
 ///
 /// Links and frames (metres; all frames parallel to the palm's):
@@ -31,3 +35,11 @@ pub const PARALLEL_JAW_OPEN: f64 = 0.0425;
 
 /// The finger joint's value when the gripper is closed: the pads touch.
 pub const PARALLEL_JAW_CLOSED: f64 = 0.0;
+
+/// The bundled parallel-jaw gripper ([`PARALLEL_JAW_URDF`]) with its default grasp spec.
+pub fn parallel_jaw_gripper() -> Result<Gripper, GripperError> {
+    let source = "parallel_jaw.urdf";
+    let model =
+        GripperModel::from_urdf_str(PARALLEL_JAW_URDF, source, Path::new("."), &UrdfOptions::default())?;
+    Gripper::new(model, None, source)
+}

@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 
 pub use gripper::{
     PARALLEL_JAW_CLOSED, PARALLEL_JAW_FINGER_JOINT, PARALLEL_JAW_GRIPPER_FRAME, PARALLEL_JAW_OPEN,
-    PARALLEL_JAW_URDF,
+    PARALLEL_JAW_URDF, parallel_jaw_gripper,
 };
 pub use pan::pan_with;
 pub use pitcher::pitcher_with;
@@ -80,6 +80,19 @@ pub fn pan() -> TriangleMesh {
 /// The bundled plate at the default resolution (see the module doc for its shape).
 pub fn plate() -> TriangleMesh {
     plate_with(&Resolution::default())
+}
+
+/// The names of the bundled objects, in the order of [`write_meshes`].
+pub const OBJECT_NAMES: [&str; 3] = ["pitcher", "pan", "plate"];
+
+/// The bundled mesh called `name` (one of [`OBJECT_NAMES`]) at the default resolution.
+pub fn object_mesh(name: &str) -> Option<TriangleMesh> {
+    match name {
+        "pitcher" => Some(pitcher()),
+        "pan" => Some(pan()),
+        "plate" => Some(plate()),
+        _ => None,
+    }
 }
 
 /// Writes the bundled meshes at the default resolution into the existing folder `folder` as

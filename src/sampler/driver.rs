@@ -97,6 +97,15 @@ impl<P, K, Q> SamplerParams<P, K, Q> {
     }
 }
 
+/// Which kind of iteration [`Sampler::advance`] ran.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Iteration {
+    /// A burn-in iteration: its state is not a sample.
+    BurnIn,
+    /// A sampling iteration: its state, [`Sampler::state`], is the next sample.
+    Sample,
+}
+
 /// How the moves of one phase went.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct MoveCounts {
@@ -343,46 +352,59 @@ where
         iterations: usize,
         mut on_sample: impl FnMut(&S::Point),
     ) -> Result<(), SamplerError> {
+        let mut samples = 0;
+        while samples < iterations {
+            if self.advance()? == Iteration::Sample {
+                on_sample(&self.state().point);
+                samples += 1;
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs one iteration: the next burn-in iteration while burn-in lasts (finishing burn-in
+    /// after its last one), else one sampling iteration, whose state is then [`Sampler::state`].
+    ///
+    /// `run(n, ..)` is `advance` until `n` samples came out; drivers that report progress or
+    /// may stop between iterations call this directly.
+    pub fn advance(&mut self) -> Result<Iteration, SamplerError> {
         let started = Instant::now();
-        let result = self.run_timed(iterations, &mut on_sample);
+        let result = self.advance_untimed();
         self.stats.elapsed += started.elapsed();
         result
     }
 
-    fn run_timed(
-        &mut self,
-        iterations: usize,
-        on_sample: &mut impl FnMut(&S::Point),
-    ) -> Result<(), SamplerError> {
-        while !self.burned_in {
+    fn advance_untimed(&mut self) -> Result<Iteration, SamplerError> {
+        if !self.burned_in {
             let done = self.stats.burn_in.iterations;
-            let failed = |error| SamplerError::Step {
-                phase: Phase::BurnIn,
-                iteration: done + 1,
-                error,
-            };
-            if done < self.burn_in as u64 {
-                self.adapt(done as usize).map_err(failed)?;
-                self.iterate(Phase::BurnIn).map_err(failed)?;
-                self.history.push(self.state().point.clone());
-            } else {
-                self.finish_burn_in().map_err(|error| SamplerError::Step {
+            let failed = |iteration| {
+                move |error| SamplerError::Step {
                     phase: Phase::BurnIn,
-                    iteration: done,
+                    iteration,
                     error,
-                })?;
+                }
+            };
+            let burning = done < self.burn_in as u64;
+            if burning {
+                self.adapt(done as usize).map_err(failed(done + 1))?;
+                self.iterate(Phase::BurnIn).map_err(failed(done + 1))?;
+                self.history.push(self.state().point.clone());
+            }
+            if self.stats.burn_in.iterations == self.burn_in as u64 {
+                self.finish_burn_in()
+                    .map_err(failed(self.stats.burn_in.iterations))?;
+            }
+            if burning {
+                return Ok(Iteration::BurnIn);
             }
         }
-        for _ in 0..iterations {
-            self.iterate(Phase::Sampling)
-                .map_err(|error| SamplerError::Step {
-                    phase: Phase::Sampling,
-                    iteration: self.stats.sampling.iterations + 1,
-                    error,
-                })?;
-            on_sample(&self.state().point);
-        }
-        Ok(())
+        self.iterate(Phase::Sampling)
+            .map_err(|error| SamplerError::Step {
+                phase: Phase::Sampling,
+                iteration: self.stats.sampling.iterations + 1,
+                error,
+            })?;
+        Ok(Iteration::Sample)
     }
 
     /// The current state.

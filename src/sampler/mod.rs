@@ -13,7 +13,7 @@ pub use chain_state::{ChainState, LocalStepInfo};
 pub use darting::{DartInfo, DartRegion, DartStep, Darting, Membership};
 pub use driver::{
     DEFAULT_BURN_IN, DEFAULT_DART_PROBABILITY, DEFAULT_DART_RADIUS, DartingParams, EuclideanSampler,
-    LocalAlgorithm, MoveCounts, PoseSampler, Sampler, SamplerParams, SamplerStats,
+    Iteration, LocalAlgorithm, MoveCounts, PoseSampler, Sampler, SamplerParams, SamplerStats,
 };
 pub use error::{ParamError, Phase, SamplerError, StepError};
 pub use kameleon::{

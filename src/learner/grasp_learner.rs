@@ -1,0 +1,353 @@
+//! The grasp learner (DESIGN §4, "The learner"): a chain on grasp poses whose target is the
+//! grasp quality, started at a demonstration, with Kameleon (or random-walk) local moves and
+//! darts between regions around the demonstrations.
+
+use std::ops::ControlFlow;
+use std::sync::Arc;
+use std::time::Duration;
+
+use nalgebra::{DMatrix, Vector3};
+
+use super::density::FailureSlot;
+use super::grasps::GraspSet;
+use super::sketch::check_demonstrations;
+use super::{
+    EvaluationCounts, GraspDensity, LearnedGrasp, LearnerAlgorithm, LearnerError, LearnerOptions,
+    RegionCovariances, RoughSketch, WalkSteps, position_hull_area,
+};
+use crate::evaluate::GraspEvaluator;
+use crate::kernel::Kernel;
+use crate::pose::Pose;
+use crate::sampler::{
+    ChainState, DartingParams, Iteration, KameleonParams, LocalAlgorithm, Phase, PoseSampler, Sampler,
+    SamplerError, SamplerParams, SamplerStats, StepError, estimate_region_covariances,
+};
+use crate::space::PoseSpace;
+
+/// One post-burn-in state of the chain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChainSample {
+    /// The grasp pose.
+    pub pose: Pose,
+    /// Its quality ε (0 for an invalid grasp).
+    pub quality: f64,
+}
+
+/// Where a run is, given to the progress callback after every iteration.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Progress {
+    /// Burn-in iterations done (of [`Progress::burn_in`]), over the learner's life.
+    pub burn_in_done: u64,
+    /// Burn-in iterations in all.
+    pub burn_in: u64,
+    /// Post-burn-in iterations done in this run (of [`Progress::samples_planned`]).
+    pub samples_done: u64,
+    /// Post-burn-in iterations this run was asked for.
+    pub samples_planned: u64,
+    /// Distinct valid grasps learned so far, over the learner's life.
+    pub distinct_grasps: u64,
+}
+
+/// How a run ended without an error.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RunEnd {
+    /// Every iteration asked for ran.
+    Completed,
+    /// The progress callback asked to stop; the iterations done so far stand.
+    Cancelled,
+}
+
+/// What a learner did and found.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LearnerStats {
+    /// Moves, acceptance counts, target evaluations and time of the chain (the demonstrations'
+    /// evaluations not included).
+    pub sampler: SamplerStats,
+    /// Verdicts of the demonstrations' evaluations and the chain's.
+    pub evaluations: EvaluationCounts,
+    /// Time spent inside the evaluator by those evaluations; the rest of
+    /// [`SamplerStats::elapsed`] is the learner's own work.
+    pub evaluating_time: Duration,
+    /// Demonstrations that are valid grasps for the evaluator.
+    pub valid_demonstrations: u64,
+    /// Points in the rough sketch (0 for the random walk, which uses none).
+    pub sketch_points: u64,
+    /// Valid grasps among them.
+    pub sketch_valid: u64,
+    /// Verdicts of the evaluations made to draw the sketch (zero when it was given).
+    pub sketch_evaluations: EvaluationCounts,
+    /// Time spent drawing the sketch (zero when it was given).
+    pub sketch_elapsed: Duration,
+    /// Distinct valid states of the post-burn-in chain: the learned grasps.
+    pub distinct_grasps: u64,
+    /// The area (m²) of the convex hull of the learned grasps' positions.
+    pub grasp_spread: f64,
+    /// The kernel width `ℓ` in use (NaN for the random walk).
+    pub kernel_width: f64,
+    /// `ν` in use (learnt during burn-in; NaN for the random walk).
+    pub scale: f64,
+}
+
+/// The grasp learner: one chain on grasp poses (`T_object_gripper`) whose target is the grasp
+/// quality ε of an evaluator (`log π = log ε`, invalid grasps outside the support).
+///
+/// Built from the evaluator, the demonstrated grasps and [`LearnerOptions`] (the paper's by
+/// default). The chain starts at the demonstration of highest quality; the dart regions are
+/// centred on the demonstrations; a Kameleon chain draws its subsample from the rough sketch
+/// and its own history during burn-in. Runs can be continued: `run(a)` then `run(b)` gives the
+/// same chain as `run(a + b)`, and the same seed, options, evaluator and demonstrations give
+/// the same chain.
+pub struct Learner {
+    sampler: PoseSampler<GraspDensity>,
+    failure: FailureSlot,
+    burn_in: u64,
+    valid_demonstrations: u64,
+    sketch: Option<RoughSketch>,
+    sketch_drawn: bool,
+    current: ChainSample,
+    chain: Vec<ChainSample>,
+    grasps: GraspSet,
+}
+
+/// The chain's state with its exact quality: unchanged from `previous` when the chain stayed,
+/// else the quality of the evaluation that brought it there (the last one made).
+fn current_sample(sampler: &PoseSampler<GraspDensity>, previous: Option<ChainSample>) -> ChainSample {
+    let state = sampler.state();
+    let quality = match previous {
+        Some(previous) if previous.pose == state.point => previous.quality,
+        _ => (sampler.target().last_quality(&state.point)).unwrap_or_else(|| state.log_density.exp()),
+    };
+    ChainSample {
+        pose: state.point,
+        quality,
+    }
+}
+
+impl Learner {
+    /// A learner over `evaluator` from `demonstrations`.
+    ///
+    /// A Kameleon learner uses `sketch` when given (drawn once and shared by runs that differ
+    /// only in their chain options, as the experiment's sweep over `c` does), else draws one
+    /// with `options.sketch`; the random walk uses none.
+    ///
+    /// # Errors
+    /// [`LearnerError::InvalidOption`] or [`LearnerError::InvalidDemonstrations`] before any
+    /// evaluation; [`LearnerError::Evaluate`] when evaluating the demonstrations or drawing the
+    /// sketch fails.
+    pub fn new(
+        evaluator: Arc<dyn GraspEvaluator>,
+        demonstrations: &[Pose],
+        options: &LearnerOptions,
+        sketch: Option<RoughSketch>,
+    ) -> Result<Self, LearnerError> {
+        check_demonstrations(demonstrations)?;
+        options.check(demonstrations.len())?;
+        let local = local_algorithm(options)?;
+        let density = GraspDensity::new(Arc::clone(&evaluator));
+        let failure = density.failure().clone();
+        let evaluated = demonstrations
+            .iter()
+            .map(|demonstration| ChainState::at(*demonstration, &density))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|error| failure.learner_error(&error, Some(Phase::Start), 0))?;
+        let start = evaluated
+            .iter()
+            .fold(&evaluated[0], |best, state| {
+                if state.log_density > best.log_density {
+                    state
+                } else {
+                    best
+                }
+            })
+            .point;
+
+        let (sketch, sketch_drawn) = match (&local, sketch) {
+            (LocalAlgorithm::RandomWalk(_), _) => (None, false),
+            (LocalAlgorithm::Kameleon { .. }, Some(sketch)) => (Some(sketch), false),
+            (LocalAlgorithm::Kameleon { .. }, None) => (
+                Some(RoughSketch::build(evaluator, demonstrations, &options.sketch)?),
+                true,
+            ),
+        };
+        let darting = (options.dart_probability > 0.0)
+            .then(|| {
+                let steps = sketch.as_ref().map_or(options.walk, RoughSketch::steps);
+                Ok::<_, LearnerError>(DartingParams {
+                    modes: demonstrations.to_vec(),
+                    covariances: Some(region_covariances(
+                        options,
+                        demonstrations,
+                        sketch.as_ref(),
+                        steps,
+                    )?),
+                    radius: options.dart_radius,
+                    probability: options.dart_probability,
+                })
+            })
+            .transpose()?;
+        let params = SamplerParams {
+            local,
+            darting,
+            burn_in: options.burn_in,
+            seed: options.seed,
+            sketch: sketch.as_ref().map_or_else(Vec::new, |s| s.points().to_vec()),
+        };
+        let sampler = Sampler::new(PoseSpace, density, start, params).map_err(|error| match error {
+            SamplerError::InvalidParameter(error) => LearnerError::InvalidOption(error),
+            SamplerError::Step {
+                error: StepError::Target(error),
+                ..
+            } => failure.learner_error(&error, Some(Phase::Start), 0),
+            other => LearnerError::Sampler(other),
+        })?;
+        Ok(Self {
+            current: current_sample(&sampler, None),
+            sampler,
+            failure,
+            burn_in: options.burn_in as u64,
+            valid_demonstrations: evaluated.iter().filter(|s| s.log_density.is_finite()).count() as u64,
+            sketch,
+            sketch_drawn,
+            chain: Vec::new(),
+            grasps: GraspSet::default(),
+        })
+    }
+
+    /// Runs the burn-in if it has not run yet, then `iterations` post-burn-in iterations,
+    /// calling `progress` after every iteration; `ControlFlow::Break` stops the run there.
+    ///
+    /// # Errors
+    /// [`LearnerError::Evaluate`] when the evaluator fails, [`LearnerError::Sampler`] on a
+    /// numerical failure. Either way the chain and grasps so far stand, and the learner can be
+    /// run on from the state before the failing iteration.
+    pub fn run(
+        &mut self,
+        iterations: usize,
+        mut progress: impl FnMut(&Progress) -> ControlFlow<()>,
+    ) -> Result<RunEnd, LearnerError> {
+        let mut done = 0u64;
+        while done < iterations as u64 {
+            let iteration = self.sampler.advance().map_err(|error| self.run_error(error))?;
+            self.current = current_sample(&self.sampler, Some(self.current));
+            if iteration == Iteration::Sample {
+                let sample = self.current;
+                self.grasps
+                    .visit(&sample.pose, sample.quality, self.chain.len() as u64);
+                self.chain.push(sample);
+                done += 1;
+            }
+            let stats = self.sampler.stats();
+            let report = Progress {
+                burn_in_done: stats.burn_in.iterations,
+                burn_in: self.burn_in,
+                samples_done: done,
+                samples_planned: iterations as u64,
+                distinct_grasps: self.grasps.grasps().len() as u64,
+            };
+            if progress(&report).is_break() {
+                return Ok(RunEnd::Cancelled);
+            }
+        }
+        Ok(RunEnd::Completed)
+    }
+
+    /// The post-burn-in chain so far, one state per iteration.
+    pub fn chain(&self) -> &[ChainSample] {
+        &self.chain
+    }
+
+    /// The learned grasps (distinct valid states of the post-burn-in chain), in the order the
+    /// chain first reached them.
+    pub fn grasps(&self) -> &[LearnedGrasp] {
+        self.grasps.grasps()
+    }
+
+    /// The rough sketch in use (none for the random walk).
+    pub fn sketch(&self) -> Option<&RoughSketch> {
+        self.sketch.as_ref()
+    }
+
+    /// The chain's sampler (its Kameleon proposal and dart regions).
+    pub fn sampler(&self) -> &PoseSampler<GraspDensity> {
+        &self.sampler
+    }
+
+    /// What the learner did and found so far.
+    pub fn stats(&self) -> LearnerStats {
+        let density = self.sampler.target();
+        let positions: Vec<Vector3<f64>> = self.grasps().iter().map(|g| *g.pose.position()).collect();
+        let kameleon = self.sampler.kameleon();
+        let drawn = self.sketch.as_ref().filter(|_| self.sketch_drawn);
+        LearnerStats {
+            sampler: *self.sampler.stats(),
+            evaluations: density.counts(),
+            evaluating_time: density.evaluating_time(),
+            valid_demonstrations: self.valid_demonstrations,
+            sketch_points: self.sketch.as_ref().map_or(0, |s| s.points().len() as u64),
+            sketch_valid: self.sketch.as_ref().map_or(0, |s| s.valid_count() as u64),
+            sketch_evaluations: drawn.map_or_else(EvaluationCounts::default, RoughSketch::evaluations),
+            sketch_elapsed: drawn.map_or(Duration::ZERO, RoughSketch::elapsed),
+            distinct_grasps: self.grasps().len() as u64,
+            grasp_spread: position_hull_area(&positions),
+            kernel_width: kameleon.map_or(f64::NAN, |k| k.kernel().width()),
+            scale: kameleon.map_or(f64::NAN, |k| k.scale()),
+        }
+    }
+
+    fn run_error(&self, error: SamplerError) -> LearnerError {
+        match error {
+            SamplerError::Step {
+                phase,
+                iteration,
+                error: StepError::Target(error),
+            } => self.failure.learner_error(&error, Some(phase), iteration),
+            other => LearnerError::Sampler(other),
+        }
+    }
+}
+
+/// The local move of `options`.
+fn local_algorithm(
+    options: &LearnerOptions,
+) -> Result<LocalAlgorithm<crate::kernel::DualQuaternionKernel, crate::sampler::PoseRandomWalk>, LearnerError>
+{
+    Ok(match options.algorithm {
+        LearnerAlgorithm::RandomWalk => LocalAlgorithm::RandomWalk(options.walk.walk()?),
+        LearnerAlgorithm::Kameleon => LocalAlgorithm::Kameleon {
+            kernel: options.kernel()?,
+            params: KameleonParams {
+                scale: options.scale,
+                subsample_size: options.subsample_size,
+                median_heuristic: options.kernel_width.is_none(),
+                learn_scale: options.learn_scale,
+                ..KameleonParams::pose(options.position_noise, options.rotation_noise)
+            },
+        },
+    })
+}
+
+/// The dart regions' covariances (see [`RegionCovariances`]).
+fn region_covariances(
+    options: &LearnerOptions,
+    demonstrations: &[Pose],
+    sketch: Option<&RoughSketch>,
+    steps: WalkSteps,
+) -> Result<Vec<DMatrix<f64>>, LearnerError> {
+    match &options.region_covariances {
+        RegionCovariances::Given(covariances) => Ok(covariances.clone()),
+        RegionCovariances::FromSketch => {
+            let valid = sketch.map_or(&[][..], RoughSketch::walk_valid);
+            // Nearest demonstration in walk steps, so metres and radians weigh alike.
+            let estimate = estimate_region_covariances(&PoseSpace, demonstrations, valid, |xi| {
+                (xi.rows(0, 3).norm_squared() / steps.position.powi(2))
+                    + (xi.rows(3, 3).norm_squared() / steps.rotation.powi(2))
+            });
+            let fallback = estimate.pooled.unwrap_or_else(|| steps.chart_covariance());
+            Ok(estimate
+                .per_mode
+                .into_iter()
+                .map(|own| own.unwrap_or_else(|| fallback.clone()))
+                .collect())
+        }
+    }
+}

@@ -1,0 +1,17 @@
+mod density;
+mod error;
+mod grasp_learner;
+mod grasps;
+mod options;
+mod sketch;
+mod spread;
+
+pub use density::{EvaluationCounts, GraspDensity};
+pub use error::LearnerError;
+pub use grasp_learner::{ChainSample, Learner, LearnerStats, Progress, RunEnd};
+pub use grasps::LearnedGrasp;
+pub use options::{
+    Bias, DEFAULT_ITERATIONS, LearnerAlgorithm, LearnerOptions, RegionCovariances, SketchOptions, WalkSteps,
+};
+pub use sketch::RoughSketch;
+pub use spread::position_hull_area;

@@ -1,0 +1,170 @@
+//! The rough sketch (DESIGN §4): random-walk proposals around the demonstrations that seed
+//! the Kameleon subsample, at one of three bias levels.
+
+use std::collections::HashSet;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use super::grasps::pose_key;
+use super::{Bias, EvaluationCounts, GraspDensity, LearnerError, SketchOptions, WalkSteps};
+use crate::evaluate::GraspEvaluator;
+use crate::pose::Pose;
+use crate::sampler::{ChainState, TargetError, random_walk};
+use crate::space::{PoseSpace, StateSpace};
+
+/// The points the Kameleon subsample is first drawn from, with what it took to find them.
+///
+/// Drawn by random-walk Metropolis–Hastings chains, one from each demonstration, taking turns:
+/// every proposal, accepted or not, is a candidate. The impartial sketch keeps
+/// [`SketchOptions::size`] invalid proposals (the chains still move through valid grasps, so
+/// the proposals surround them); the weak sketch adds the demonstrations; the strong sketch
+/// keeps [`SketchOptions::strong_valid`] distinct valid proposals and fills the rest with
+/// invalid ones.
+#[derive(Clone, Debug)]
+pub struct RoughSketch {
+    bias: Bias,
+    steps: WalkSteps,
+    points: Vec<Pose>,
+    valid: usize,
+    walk_valid: Vec<Pose>,
+    evaluations: EvaluationCounts,
+    elapsed: Duration,
+}
+
+impl RoughSketch {
+    /// Draws the sketch around `demonstrations` with `evaluator`; reproducible from
+    /// `options.seed`.
+    ///
+    /// Stops after `options.max_evaluations` evaluations even if the sketch is not full: what
+    /// was found is kept ([`RoughSketch::valid_count`] tells how many valid grasps a strong
+    /// sketch got).
+    ///
+    /// # Errors
+    /// [`LearnerError::InvalidOption`] and [`LearnerError::InvalidDemonstrations`] before any
+    /// evaluation; [`LearnerError::Evaluate`] when the evaluator fails.
+    pub fn build(
+        evaluator: Arc<dyn GraspEvaluator>,
+        demonstrations: &[Pose],
+        options: &SketchOptions,
+    ) -> Result<Self, LearnerError> {
+        let started = Instant::now();
+        options.check()?;
+        check_demonstrations(demonstrations)?;
+        let walk = options.steps.walk()?;
+        let density = GraspDensity::new(evaluator);
+        let failed = |error: TargetError| density.failure().learner_error(&error, None, 0);
+        let mut chains = demonstrations
+            .iter()
+            .map(|demonstration| random_walk::init(*demonstration, &density))
+            .collect::<Result<Vec<ChainState<Pose>>, _>>()
+            .map_err(failed)?;
+
+        let wanted_valid = if options.bias == Bias::Strong {
+            options.strong_valid
+        } else {
+            0
+        };
+        let wanted_invalid = options.size - wanted_valid;
+        let mut valid = Vec::with_capacity(wanted_valid);
+        let mut seen_valid = HashSet::new();
+        let mut invalid = Vec::with_capacity(wanted_invalid);
+        let mut walk_valid = Vec::new();
+        let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
+        let mut turn = 0;
+        while (valid.len() < wanted_valid || invalid.len() < wanted_invalid)
+            && (density.counts().total() as usize) < options.max_evaluations
+        {
+            let chain = &mut chains[turn % demonstrations.len()];
+            turn += 1;
+            let (next, info) = random_walk::step(&walk, &mut rng, chain, &density).map_err(failed)?;
+            *chain = next;
+            let proposal = info
+                .proposal
+                .expect("a random-walk step always evaluates its proposal");
+            if proposal.log_density.is_finite() {
+                if seen_valid.insert(pose_key(&proposal.point)) {
+                    if valid.len() < wanted_valid {
+                        valid.push(proposal.point);
+                    }
+                    walk_valid.push(proposal.point);
+                }
+            } else if invalid.len() < wanted_invalid {
+                invalid.push(proposal.point);
+            }
+        }
+        if options.bias == Bias::Weak {
+            valid.extend_from_slice(demonstrations);
+        }
+        let valid_count = valid.len();
+        valid.append(&mut invalid);
+        Ok(Self {
+            bias: options.bias,
+            steps: options.steps,
+            points: valid,
+            valid: valid_count,
+            walk_valid,
+            evaluations: density.counts(),
+            elapsed: started.elapsed(),
+        })
+    }
+
+    /// The bias it was drawn with.
+    pub fn bias(&self) -> Bias {
+        self.bias
+    }
+
+    /// The steps of the walk it was drawn with.
+    pub fn steps(&self) -> WalkSteps {
+        self.steps
+    }
+
+    /// Its points: the valid grasps first ([`RoughSketch::valid`]), then the invalid
+    /// proposals.
+    pub fn points(&self) -> &[Pose] {
+        &self.points
+    }
+
+    /// The valid grasps among the points (the demonstrations, with the weak bias).
+    pub fn valid(&self) -> &[Pose] {
+        &self.points[..self.valid]
+    }
+
+    /// Every distinct valid grasp the walk proposed, kept in the sketch or not: what the
+    /// learner estimates the dart regions from, whatever the bias.
+    pub fn walk_valid(&self) -> &[Pose] {
+        &self.walk_valid
+    }
+
+    /// How many of the points are valid grasps.
+    pub fn valid_count(&self) -> usize {
+        self.valid
+    }
+
+    /// What the evaluations made for it found (the demonstrations' included).
+    pub fn evaluations(&self) -> EvaluationCounts {
+        self.evaluations
+    }
+
+    /// The time it took to draw.
+    pub fn elapsed(&self) -> Duration {
+        self.elapsed
+    }
+}
+
+/// Demonstrations must be at least one, each a finite pose.
+pub(crate) fn check_demonstrations(demonstrations: &[Pose]) -> Result<(), LearnerError> {
+    if demonstrations.is_empty() {
+        return Err(LearnerError::InvalidDemonstrations(
+            "at least one demonstration is needed".to_owned(),
+        ));
+    }
+    match demonstrations.iter().position(|d| !PoseSpace.contains(d)) {
+        Some(index) => Err(LearnerError::InvalidDemonstrations(format!(
+            "demonstration {index} is not a finite pose"
+        ))),
+        None => Ok(()),
+    }
+}
