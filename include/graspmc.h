@@ -38,16 +38,6 @@
 
 
 /**
- * The finger joint's value when the gripper is fully open: 0.085 m between the pads.
- */
-#define PARALLEL_JAW_OPEN 0.0425
-
-/**
- * The finger joint's value when the gripper is closed: the pads touch.
- */
-#define PARALLEL_JAW_CLOSED 0.0
-
-/**
  * The fingers closed onto the object in force closure (ε > 0).
  */
 #define GMC_GRASP_VALID 0
@@ -105,7 +95,11 @@
  */
 #define GMC_GWS_METHOD_HULL 1
 
-
+/**
+ * The largest number of primitive wrenches `gmc_gws_evaluate` accepts: contacts × (cone
+ * edges, or 1 without friction, + 2 with torsional friction).
+ */
+#define GMC_GWS_MAX_WRENCHES 4096
 
 /**
  * `gmc_sampler_options.algorithm`: random-walk Metropolis–Hastings, `N(x, σ² I)` steps with
@@ -137,75 +131,6 @@
  * The ABI revision of the header; it changes on every incompatible change of the C ABI.
  */
 #define GMC_ABI_VERSION 1
-
-/**
- * The largest mesh file graspmc reads (1 GiB); larger files are refused before reading.
- */
-#define MAX_MESH_FILE_BYTES (1 << 30)
-
-/**
- * At most this many points (the first ones) enter [`median_heuristic_width`], which bounds its
- * cost at `MEDIAN_HEURISTIC_POINTS²/2` distances; a random subsample's first points are a
- * random subset of it.
- */
-#define MEDIAN_HEURISTIC_POINTS 256
-
-/**
- * The origin counts as strictly inside the GWS only when it is farther than this (relative to
- * the largest wrench norm) from the boundary; closer, or outside, ε = 0 and there is no force
- * closure. Both methods apply the same rule, so an origin lying on a facet up to rounding
- * (a computed distance of ±1e-17) gives exactly 0, never a spurious tiny positive ε.
- */
-#define BOUNDARY_TOLERANCE 1e-12
-
-/**
- * Relative singular-value threshold of the affine rank: a direction counts when its singular
- * value (of the centred wrench matrix) exceeds this times the largest one. Sets flatter than
- * that are treated as flat: rank < 6 and ε = 0, for both methods alike, so Qhull never sees them.
- */
-#define RANK_TOLERANCE 1e-9
-
-/**
- * Largest number of primitive wrenches one evaluation accepts. The fast path copes with many
- * more, but the Qhull hull of a few thousand 6-D points already takes seconds to minutes.
- */
-#define MAX_WRENCHES 4096
-
-/**
- * How far from 1 a contact normal's length may be. Accepted normals are normalised before use.
- */
-#define NORMAL_TOLERANCE 1e-6
-
-/**
- * The burn-in length of [`SamplerParams::new`].
- */
-#define DEFAULT_BURN_IN 1000
-
-/**
- * The dart radius ω of the paper.
- */
-#define DEFAULT_DART_RADIUS 0.7
-
-/**
- * The dart probability `P_check` of the paper.
- */
-#define DEFAULT_DART_PROBABILITY 0.5
-
-/**
- * The subsample size `n` of the paper.
- */
-#define DEFAULT_SUBSAMPLE_SIZE 100
-
-/**
- * The acceptance rate the scale `ν` is learnt towards during burn-in.
- */
-#define TARGET_ACCEPTANCE 0.234
-
-/**
- * A mode needs at least this many samples per chart dimension for a covariance of its own;
- * with fewer it gets the pooled estimate.
- */
-#define MIN_SAMPLES_PER_DIMENSION 10
 
 /**
  * The result of a graspmc C function: `GMC_STATUS_OK` (0) or the kind of failure; the
@@ -271,6 +196,11 @@ typedef enum gmc_status gmc_status;
 typedef int32_t gmc_status;
 #endif // __STDC_VERSION__ >= 202311L
 #endif // __cplusplus
+
+/**
+ * How much the rough sketch knows of valid grasps (DESIGN §4, "The learner").
+ */
+typedef struct Bias Bias;
 
 /**
  * A grasp evaluator: built-in, or the caller's callbacks. Shareable: `gmc_evaluator_evaluate`
@@ -945,6 +875,8 @@ typedef struct gmc_sampler_stats {
    */
   double kernel_width;
 } gmc_sampler_stats;
+
+
 
 #ifdef __cplusplus
 extern "C" {

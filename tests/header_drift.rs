@@ -19,6 +19,17 @@ fn the_committed_header_is_what_cbindgen_generates() {
         std::fs::write(&header_path, &generated).expect("include/graspmc.h is writable");
         return;
     }
+    let text = String::from_utf8(generated.clone()).expect("the header is UTF-8");
+    let foreign: Vec<&str> = text
+        .lines()
+        .filter_map(|line| line.strip_prefix("#define "))
+        .filter_map(|rest| rest.split_whitespace().next())
+        .filter(|name| !(name.starts_with("GMC_") || name.starts_with("GRASPMC_")))
+        .collect();
+    assert!(
+        foreign.is_empty(),
+        "the header defines names outside the C API's GMC_ prefix (exclude them in cbindgen.toml): {foreign:?}"
+    );
     let committed = std::fs::read(&header_path).unwrap_or_default();
     assert!(
         committed == generated,

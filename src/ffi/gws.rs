@@ -40,7 +40,8 @@ pub const GMC_GWS_METHOD_FAST: u32 = 0;
 pub const GMC_GWS_METHOD_HULL: u32 = 1;
 /// The largest number of primitive wrenches `gmc_gws_evaluate` accepts: contacts × (cone
 /// edges, or 1 without friction, + 2 with torsional friction).
-pub const GMC_GWS_MAX_WRENCHES: usize = quality::MAX_WRENCHES;
+pub const GMC_GWS_MAX_WRENCHES: usize = 4096;
+const _: () = assert!(GMC_GWS_MAX_WRENCHES == quality::MAX_WRENCHES);
 
 /// The friction model and torque normalisation of the Grasp Wrench Space (DESIGN §5).
 #[repr(C)]
