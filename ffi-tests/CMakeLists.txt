@@ -1,7 +1,10 @@
-# C11 tests of the C ABI, one executable per test_*.c; test_pose also as C++17, test_version
-# against the static library. GRASPMC_SANITIZE builds them with ASan + UBSan;
-# GRASPMC_VALGRIND runs each under valgrind memcheck, where a definite leak fails.
+# C11 tests of the C ABI, one executable per test_*.c, test_version against the static library;
+# C++17 tests, one per test_*.cpp: test_pose_cxx (the C header from C++) and test_cxx_api (the
+# C++ API of graspmc.hpp). GRASPMC_SANITIZE builds them with ASan + UBSan; GRASPMC_VALGRIND runs
+# each under valgrind memcheck, where a definite leak fails.
 file(GLOB _c_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.c")
+file(GLOB _cxx_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
+find_package(Threads REQUIRED)
 
 set(_warnings -Wall -Wextra -Wpedantic -Werror)
 set(_sanitize_flags)
@@ -39,9 +42,12 @@ foreach(_source IN LISTS _c_tests)
   set_target_properties(${_name} PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 endforeach()
 
-graspmc_add_ffi_test(test_pose_cxx test_pose_cxx.cpp GraspMC::graspmc)
-set_target_properties(test_pose_cxx PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
-target_include_directories(test_pose_cxx PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+foreach(_source IN LISTS _cxx_tests)
+  get_filename_component(_name "${_source}" NAME_WE)
+  graspmc_add_ffi_test(${_name} "${_source}" GraspMC::graspmc)
+  target_link_libraries(${_name} PRIVATE Threads::Threads)
+  set_target_properties(${_name} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+endforeach()
 
 if(GRASPMC_SANITIZE)
   # The tests really are instrumented (rustls-ffi's check).
