@@ -83,13 +83,14 @@ add_dependencies(graspmc_static graspmc_cargo)
 add_library(GraspMC::graspmc ALIAS graspmc)
 add_library(GraspMC::graspmc_static ALIAS graspmc_static)
 
-# Install: the library with its SONAME links, the static archive, the header, the CMake
+# Install: the library with its SONAME links, the static archive, the C and C++ headers, the CMake
 # package and the pkg-config module.
 install(FILES "${_lib_dir}/${GRASPMC_REALNAME}" "${_lib_dir}/${GRASPMC_SONAME}" "${_lib_dir}/libgraspmc.so"
         DESTINATION "${CMAKE_INSTALL_LIBDIR}"
         PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 install(FILES "${_lib_dir}/libgraspmc.a" DESTINATION "${CMAKE_INSTALL_LIBDIR}")
-install(FILES "${CMAKE_CURRENT_SOURCE_DIR}/include/graspmc.h" DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
+install(FILES "${CMAKE_CURRENT_SOURCE_DIR}/include/graspmc.h" "${CMAKE_CURRENT_SOURCE_DIR}/include/graspmc.hpp"
+        DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
 
 set(GRASPMC_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/GraspMC")
 configure_package_config_file(cmake/GraspMCConfig.cmake.in

@@ -1,13 +1,20 @@
 # Example programs that use an installed graspmc, as a user's own project would:
 #
 #   cmake -S examples-c -B build-examples -DCMAKE_PREFIX_PATH=/where/graspmc/is/installed
-#   cmake --build build-examples && ./build-examples/map_grasp
+#   cmake --build build-examples && ./build-examples/map_grasp && ./build-examples/evaluate_grasp
 cmake_minimum_required(VERSION 3.22)
-project(graspmc_examples LANGUAGES C)
+project(graspmc_examples LANGUAGES C CXX)
 
 find_package(GraspMC 0.1 CONFIG REQUIRED)
 
+# C: map a grasp into the world (graspmc.h).
 add_executable(map_grasp map_grasp.c)
 set_target_properties(map_grasp PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
 target_compile_options(map_grasp PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(map_grasp PRIVATE GraspMC::graspmc)
+
+# C++17: evaluate grasps through a contact callback (graspmc.hpp).
+add_executable(evaluate_grasp evaluate_grasp.cpp)
+set_target_properties(evaluate_grasp PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+target_compile_options(evaluate_grasp PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(evaluate_grasp PRIVATE GraspMC::graspmc)

@@ -72,23 +72,38 @@ prefix=$(mktemp -d)
 trap 'rm -rf "$prefix"' EXIT
 cmake --install build/valgrind --prefix "$prefix/usr" >/dev/null
 test -L "$prefix/usr/lib/libgraspmc.so" && test -L "$prefix/usr/lib/libgraspmc.so.0.1"
+test -f "$prefix/usr/include/graspmc.h" && test -f "$prefix/usr/include/graspmc.hpp"
 cmake -S examples-c -B "$prefix/examples" -DCMAKE_PREFIX_PATH="$prefix/usr" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$prefix/examples" -j"$jobs"
-expected="grasp in world: position 0.500000 0.000000 0.900000 orientation (w x y z) 0.000000 0.707107 0.707107 0.000000"
-check_output() {
-  local output
+# check_lines EXPECTED PROGRAM...: runs PROGRAM, shows its output, fails unless every line of
+# EXPECTED is one of its lines.
+check_lines() {
+  local expected=$1 output line
+  shift
   output=$("$@")
   echo "$output"
-  grep -qxF "$expected" <<<"$output" || { echo "error: '$*' did not print: $expected" >&2; exit 1; }
+  while IFS= read -r line; do
+    grep -qxF "$line" <<<"$output" || { echo "error: '$*' did not print: $line" >&2; exit 1; }
+  done <<<"$expected"
 }
-check_output "$prefix/examples/map_grasp"
+expected_c="grasp in world: position 0.500000 0.000000 0.900000 orientation (w x y z) 0.000000 0.707107 0.707107 0.000000"
+# The C++ example: ε of the grasps of a cube a contact callback reports.
+expected_cxx="centred grasp: valid, 8 contacts, epsilon 0.102062
+off-centre grasp: valid, 4 contacts, epsilon 0.066177
+turned grasp: no contact, 0 contacts, epsilon 0.000000"
+check_lines "$expected_c" "$prefix/examples/map_grasp"
+check_lines "$expected_cxx" "$prefix/examples/evaluate_grasp"
 export PKG_CONFIG_PATH="$prefix/usr/lib/pkgconfig"
 # shellcheck disable=SC2046 # word splitting of the pkg-config flags is intended
 cc -std=c11 -Wall -Wextra -Werror examples-c/map_grasp.c -o "$prefix/map_grasp_pc" $(pkg-config --cflags --libs graspmc)
-LD_LIBRARY_PATH="$prefix/usr/lib" check_output "$prefix/map_grasp_pc"
+LD_LIBRARY_PATH="$prefix/usr/lib" check_lines "$expected_c" "$prefix/map_grasp_pc"
+# shellcheck disable=SC2046
+c++ -std=c++17 -Wall -Wextra -Wpedantic -Werror examples-c/evaluate_grasp.cpp -o "$prefix/evaluate_grasp_pc" \
+  $(pkg-config --cflags --libs graspmc)
+LD_LIBRARY_PATH="$prefix/usr/lib" check_lines "$expected_cxx" "$prefix/evaluate_grasp_pc"
 # shellcheck disable=SC2046
 cc -std=c11 -static-libgcc examples-c/map_grasp.c -o "$prefix/map_grasp_static" \
   $(pkg-config --cflags graspmc) "$prefix/usr/lib/libgraspmc.a" $(pkg-config --libs-only-l --static graspmc | sed 's/-lgraspmc//')
-check_output "$prefix/map_grasp_static"
+check_lines "$expected_c" "$prefix/map_grasp_static"
 
 step "done: every step passed in $((SECONDS - started)) s"
