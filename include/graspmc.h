@@ -102,6 +102,21 @@
 #define GMC_GWS_MAX_WRENCHES 4096
 
 /**
+ * `gmc_learner_options.bias`: a sketch of random-walk proposals, none of them valid.
+ */
+#define GMC_BIAS_IMPARTIAL 0
+
+/**
+ * `gmc_learner_options.bias`: the impartial sketch plus the demonstrations.
+ */
+#define GMC_BIAS_WEAK 1
+
+/**
+ * `gmc_learner_options.bias`: a sketch with `strong_valid` valid grasps.
+ */
+#define GMC_BIAS_STRONG 2
+
+/**
  * `gmc_sampler_options.algorithm`: random-walk Metropolis–Hastings, `N(x, σ² I)` steps with
  * `σ = proposal_scale`.
  */
@@ -213,6 +228,12 @@ typedef struct gmc_evaluator gmc_evaluator;
  * evaluator made from it keeps its own reference, so it may be freed at any time.
  */
 typedef struct gmc_gripper gmc_gripper;
+
+/**
+ * The grasp learner (opaque): one chain on grasp poses over an evaluator. Made by
+ * `gmc_learner_new`, released by `gmc_learner_free`; used by one thread at a time.
+ */
+typedef struct gmc_learner gmc_learner;
 
 /**
  * An object to grasp: its welded surface, collision mesh and mass properties. Immutable and
@@ -655,6 +676,291 @@ typedef struct gmc_gws_result {
 } gmc_gws_result;
 
 /**
+ * How `gmc_learner_new` sets up the learner; fill it with `gmc_learner_options_default`
+ * (the paper's parameters). Metres and radians.
+ *
+ * A Kameleon learner first draws a rough sketch: random-walk Metropolis–Hastings chains from
+ * the demonstrations (steps `walk_position_step`, `walk_rotation_step`) whose proposals make
+ * the points its subsample is drawn from, at the `bias` level. The chain starts at the
+ * demonstration of highest quality; each iteration is, with probability `dart_probability`, a
+ * dart between regions around the demonstrations, else a local step of `algorithm`. The first
+ * `gmc_learner_run` runs `burn_in` iterations first (the subsample redrawn before each, ν
+ * learnt if `learn_scale`); after it all is frozen.
+ */
+typedef struct gmc_learner_options {
+  /**
+   * `sizeof(gmc_learner_options)`.
+   */
+  uint32_t struct_size;
+  /**
+   * `GMC_ALGORITHM_KAMELEON` (default) or `GMC_ALGORITHM_RANDOM_WALK` (the baseline).
+   */
+  uint32_t algorithm;
+  /**
+   * `GMC_BIAS_IMPARTIAL` (default), `GMC_BIAS_WEAK` or `GMC_BIAS_STRONG`.
+   */
+  uint32_t bias;
+  /**
+   * Seed of the chain's generator (default 0); the sketch has its own, `sketch_seed`.
+   */
+  uint64_t seed;
+  /**
+   * Burn-in iterations (default 100).
+   */
+  size_t burn_in;
+  /**
+   * `c >= 0`, the kernel's translation weight (default 0.05).
+   */
+  double translation_weight;
+  /**
+   * `u > 0`, the kernel's length unit in metres (default 0.01).
+   */
+  double kernel_length_unit;
+  /**
+   * The kernel width ℓ; `<= 0` for the median heuristic over the subsample (default 0).
+   */
+  double kernel_width;
+  /**
+   * `n >= 1`, the Kameleon subsample size (default 100).
+   */
+  size_t subsample;
+  /**
+   * ν > 0, the scale of the kernel term; its start value when learnt (default 2.38/√6).
+   */
+  double proposal_scale;
+  /**
+   * Learn ν during burn-in towards an acceptance rate of 0.234 (default true).
+   */
+  bool learn_scale;
+  /**
+   * γ_p > 0, the Kameleon position noise in metres (default 0.001).
+   */
+  double position_noise;
+  /**
+   * γ_r > 0, the Kameleon rotation noise in radians (default 0.01).
+   */
+  double rotation_noise;
+  /**
+   * σ_p > 0, the random walk's position step in metres (default 0.01).
+   */
+  double walk_position_step;
+  /**
+   * σ_r > 0, the random walk's rotation step in radians (default 0.1).
+   */
+  double walk_rotation_step;
+  /**
+   * `P_check` in `[0, 1]`, the probability of a dart per iteration; 0 = no darting
+   * (default 0.5).
+   */
+  double dart_probability;
+  /**
+   * ω > 0, the dart regions' radius in standard deviations (default 0.7).
+   */
+  double dart_radius;
+  /**
+   * `count × 36` doubles, one row-major 6 × 6 covariance per demonstration in its chart
+   * (position then rotation vector), or NULL (default): estimated from the valid grasps the
+   * sketch's walk proposed.
+   */
+  const double *dart_covariances;
+  /**
+   * Random-walk proposals in the sketch (default 1000).
+   */
+  size_t sketch_size;
+  /**
+   * Valid grasps in a strong sketch (default 500).
+   */
+  size_t strong_valid;
+  /**
+   * Evaluations after which drawing the sketch stops, full or not (default 50000).
+   */
+  size_t sketch_max_evaluations;
+  /**
+   * Seed of the sketch's walk (default 0).
+   */
+  uint64_t sketch_seed;
+} gmc_learner_options;
+
+/**
+ * Where a run is; passed to the progress callback of `gmc_learner_run` after every iteration.
+ */
+typedef struct gmc_learner_progress {
+  /**
+   * `sizeof(gmc_learner_progress)` of the library: fields beyond the caller's header are
+   * newer ones.
+   */
+  uint32_t struct_size;
+  /**
+   * Burn-in iterations done, of `burn_in`.
+   */
+  uint64_t burn_in_done;
+  /**
+   * Burn-in iterations in all.
+   */
+  uint64_t burn_in;
+  /**
+   * Post-burn-in iterations done in this run, of `samples_planned`.
+   */
+  uint64_t samples_done;
+  /**
+   * Post-burn-in iterations this run was asked for.
+   */
+  uint64_t samples_planned;
+  /**
+   * Distinct valid grasps learned so far.
+   */
+  uint64_t distinct_grasps;
+} gmc_learner_progress;
+
+/**
+ * The progress callback of `gmc_learner_run`: called with the caller's `user_data` after
+ * every iteration, on the calling thread; return 0 to go on, anything else to stop the run
+ * there (`GMC_STATUS_CANCELLED`). `progress` is valid during the call only. It must not call
+ * functions on the same learner, and C++ must not throw out of it.
+ */
+typedef int32_t (*gmc_learner_progress_fn)(void *user_data,
+                                           const struct gmc_learner_progress *progress);
+
+/**
+ * A learned grasp: a distinct valid state of the post-burn-in chain.
+ */
+typedef struct gmc_learned_grasp {
+  /**
+   * The grasp, gripper frame in the object frame.
+   */
+  struct gmc_pose pose;
+  /**
+   * Its quality ε.
+   */
+  double quality;
+  /**
+   * Post-burn-in iterations the chain spent there.
+   */
+  uint64_t visits;
+  /**
+   * The post-burn-in iteration (from 0) that first reached it.
+   */
+  uint64_t first_iteration;
+} gmc_learned_grasp;
+
+/**
+ * One post-burn-in state of the chain.
+ */
+typedef struct gmc_chain_sample {
+  /**
+   * The grasp pose.
+   */
+  struct gmc_pose pose;
+  /**
+   * Its quality ε (0 for an invalid grasp).
+   */
+  double quality;
+} gmc_chain_sample;
+
+/**
+ * What a learner did and found, written by `gmc_learner_stats`; set `struct_size` to
+ * `sizeof(gmc_learner_statistics)` first. Move counts are those after burn-in.
+ */
+typedef struct gmc_learner_statistics {
+  /**
+   * Set by the caller: `sizeof(gmc_learner_statistics)`.
+   */
+  uint32_t struct_size;
+  /**
+   * Burn-in iterations done.
+   */
+  uint64_t burn_in_iterations;
+  /**
+   * Post-burn-in iterations done, over all runs.
+   */
+  uint64_t iterations;
+  /**
+   * Local (Kameleon or random-walk) steps proposed.
+   */
+  uint64_t local_proposals;
+  /**
+   * Local steps accepted.
+   */
+  uint64_t local_accepted;
+  /**
+   * Darts tried, including those from a state in no region.
+   */
+  uint64_t darts_attempted;
+  /**
+   * Darts accepted.
+   */
+  uint64_t darts_accepted;
+  /**
+   * Darts tried from a state in no region.
+   */
+  uint64_t darts_outside_regions;
+  /**
+   * Distinct valid grasps learned.
+   */
+  uint64_t distinct_grasps;
+  /**
+   * Area (m²) of the convex hull of the learned grasps' positions.
+   */
+  double grasp_spread;
+  /**
+   * Evaluations by the chain and of the demonstrations, by verdict: valid.
+   */
+  uint64_t evaluations_valid;
+  /**
+   * ... the open gripper collided.
+   */
+  uint64_t evaluations_collision;
+  /**
+   * ... a finger closed without touching.
+   */
+  uint64_t evaluations_no_contact;
+  /**
+   * ... contacts without force closure.
+   */
+  uint64_t evaluations_no_force_closure;
+  /**
+   * ... the evaluator failed.
+   */
+  uint64_t evaluations_failed;
+  /**
+   * Seconds spent in `gmc_learner_new` (sketch excluded) and `gmc_learner_run`.
+   */
+  double elapsed_seconds;
+  /**
+   * Of those, seconds inside the evaluator.
+   */
+  double evaluating_seconds;
+  /**
+   * Demonstrations that are valid grasps for the evaluator.
+   */
+  uint64_t valid_demonstrations;
+  /**
+   * Points in the rough sketch (0 for the random walk).
+   */
+  uint64_t sketch_points;
+  /**
+   * Valid grasps among them.
+   */
+  uint64_t sketch_valid;
+  /**
+   * Evaluations made to draw the sketch.
+   */
+  uint64_t sketch_evaluations;
+  /**
+   * Seconds spent drawing the sketch.
+   */
+  double sketch_seconds;
+  /**
+   * The kernel width ℓ in use (NAN for the random walk).
+   */
+  double kernel_width;
+  /**
+   * ν in use (NAN for the random walk).
+   */
+  double proposal_scale;
+} gmc_learner_statistics;
+
+/**
  * How to read an object mesh.
  */
 typedef struct gmc_object_options {
@@ -1050,6 +1356,17 @@ gmc_status gmc_gripper_load_urdf(const char *path,
                                  const struct gmc_gripper **out);
 
 /**
+ * Makes the bundled parallel-jaw gripper (a URDF of boxes built into the library: palm, two
+ * prismatic fingers closing along ±y, approach along +z, the grasp frame `gripper_frame`
+ * midway between the pads; 0.085 m open) with its default grasp spec. `*out` is written only
+ * on success; free it with `gmc_gripper_free`.
+ *
+ * # Safety
+ * `out` is NULL or valid for writing one pointer.
+ */
+GMC_MUST_USE gmc_status gmc_gripper_new_bundled(const struct gmc_gripper **out);
+
+/**
  * Releases a gripper handle; NULL is fine. Evaluators made from it keep working. Must not be
  * called twice for one handle.
  *
@@ -1142,6 +1459,116 @@ gmc_status gmc_gws_evaluate(const struct gmc_contact *contacts,
                             struct gmc_gws_result *out);
 
 /**
+ * Fills `*out` with the defaults (see `gmc_learner_options`), `struct_size` included.
+ *
+ * # Safety
+ * `out` is NULL or valid for writing one `gmc_learner_options`.
+ */
+GMC_MUST_USE gmc_status gmc_learner_options_default(struct gmc_learner_options *out);
+
+/**
+ * Creates a learner over `evaluator` from `count >= 1` demonstrated grasps (gripper frame in
+ * the object frame); `options` may be NULL for the defaults. Evaluates the demonstrations and
+ * draws the rough sketch (a Kameleon learner: about `sketch_size` evaluations, more with the
+ * strong bias), so this call takes a while; the learner keeps its own reference to the
+ * evaluator, which the caller may free at any time.
+ *
+ * Fails with `GMC_STATUS_NULL_POINTER` (`evaluator`, `demonstrations`, `out`),
+ * `GMC_STATUS_INVALID_ARGUMENT` (no demonstrations, a non-finite or non-unit pose — the
+ * message gives its index —, a struct_size below the first version's, an unknown
+ * `algorithm` or `bias`, an option out of its domain; the message names the field) before
+ * any evaluation, or with the evaluator's status when an evaluation fails
+ * (`GMC_STATUS_CALLBACK_FAILED` for a callback evaluator). `*out` is written only on success.
+ *
+ * # Safety
+ * `evaluator` is NULL or a live handle; `demonstrations` is NULL or valid for `count` poses;
+ * `options` NULL or filled, its `dart_covariances` NULL or valid for `count × 36` doubles;
+ * `out` NULL or valid for writing one pointer.
+ */
+GMC_MUST_USE
+gmc_status gmc_learner_new(const struct gmc_evaluator *evaluator,
+                           const struct gmc_pose *demonstrations,
+                           size_t count,
+                           const struct gmc_learner_options *options,
+                           struct gmc_learner **out);
+
+/**
+ * Runs the learner: the burn-in first if it has not run yet, then `iterations` post-burn-in
+ * iterations, calling `progress(user_data, ...)` after every iteration unless `progress` is
+ * NULL. Later calls continue the chain: runs of `a` then `b` iterations give the chain of one
+ * run of `a + b`.
+ *
+ * Returns `GMC_STATUS_CANCELLED` when `progress` returned nonzero; the iterations done stand
+ * and a later call continues. Fails with `GMC_STATUS_NULL_POINTER` (`l`), the evaluator's
+ * status when an evaluation fails (`GMC_STATUS_CALLBACK_FAILED` for a callback; the message
+ * gives the code and the iteration), `GMC_STATUS_NUMERICAL_ERROR`, or `GMC_STATUS_PANIC` for
+ * a poisoned learner. After a failure, too, the chain and grasps so far stand and the
+ * learner can be run on from the state before the failing iteration.
+ *
+ * # Safety
+ * `l` is NULL or a live learner used by this thread alone; `progress` honours
+ * `gmc_learner_progress_fn`.
+ */
+GMC_MUST_USE
+gmc_status gmc_learner_run(struct gmc_learner *l,
+                           size_t iterations,
+                           gmc_learner_progress_fn progress,
+                           void *user_data);
+
+/**
+ * Copies the learned grasps (distinct valid states of the post-burn-in chain, in the order
+ * the chain first reached them) into `out`, which holds `capacity`, and writes their number
+ * to `*out_count` in any case. `GMC_STATUS_BUFFER_TOO_SMALL`, with nothing copied, when
+ * `capacity` is below that number; `out` may be NULL with `capacity` 0 to ask for it.
+ *
+ * # Safety
+ * `l` is NULL or a live learner not used by another thread; `out` valid for `capacity`
+ * grasps; `out_count` NULL or valid for one `size_t`.
+ */
+GMC_MUST_USE
+gmc_status gmc_learner_grasps(struct gmc_learner *l,
+                              struct gmc_learned_grasp *out,
+                              size_t capacity,
+                              size_t *out_count);
+
+/**
+ * Copies the post-burn-in chain (one state per iteration, over all runs) into `out`, which
+ * holds `capacity`, as `gmc_learner_grasps` does.
+ *
+ * # Safety
+ * As `gmc_learner_grasps`, with `out` valid for `capacity` samples.
+ */
+GMC_MUST_USE
+gmc_status gmc_learner_chain(struct gmc_learner *l,
+                             struct gmc_chain_sample *out,
+                             size_t capacity,
+                             size_t *out_count);
+
+/**
+ * Writes what the learner did and found so far to `*out` (the fields the caller's
+ * `struct_size` covers).
+ *
+ * Fails with `GMC_STATUS_NULL_POINTER` (`l`, `out`) or `GMC_STATUS_INVALID_ARGUMENT` (a
+ * struct_size below the first version's).
+ *
+ * # Safety
+ * `l` is NULL or a live learner not used by another thread; `out` NULL or valid for its
+ * `struct_size` bytes.
+ */
+GMC_MUST_USE
+gmc_status gmc_learner_stats(struct gmc_learner *l,
+                             struct gmc_learner_statistics *out);
+
+/**
+ * Frees a learner (its reference to the evaluator goes with it); NULL is fine, a poisoned
+ * learner is freed too. Must not be called twice for one learner.
+ *
+ * # Safety
+ * `l` is NULL or a live learner not used by another thread.
+ */
+void gmc_learner_free(struct gmc_learner *l);
+
+/**
  * Fills `options` with the defaults (metres) and `struct_size`.
  *
  * # Safety
@@ -1167,6 +1594,21 @@ GMC_MUST_USE
 gmc_status gmc_object_load_mesh(const char *path,
                                 const struct gmc_object_options *options,
                                 const struct gmc_object **out);
+
+/**
+ * Makes one of the bundled objects, by `name`: `"pitcher"`, `"pan"` or `"plate"` (closed
+ * meshes built into the library, in metres, z up, origin at the centre of the base), read
+ * with `options` (NULL = the defaults). `GMC_STATUS_INVALID_ARGUMENT` for another name.
+ * `*out` is written only on success; free it with `gmc_object_free`.
+ *
+ * # Safety
+ * `name` is NULL or a NUL-terminated string; `options` NULL or filled; `out` NULL or valid
+ * for writing one pointer.
+ */
+GMC_MUST_USE
+gmc_status gmc_object_new_bundled(const char *name,
+                                  const struct gmc_object_options *options,
+                                  const struct gmc_object **out);
 
 /**
  * Builds an object from the caller's arrays: `vertex_count` vertices (`3 × vertex_count`

@@ -47,10 +47,11 @@ cargo clippy --locked --all-targets -- -D warnings
 step "cargo test (unit, integration, header drift)"
 cargo test --locked
 
-step "long tests in release: GWS fast path vs Qhull on 10,000 sets, sampler statistics, demonstrations"
+step "long tests in release: GWS fast path vs Qhull on 10,000 sets, sampler statistics, demonstrations, learner"
 cargo test --locked --release --test gws_random -- --ignored
 cargo test --locked --release --test sampler_statistics -- --include-ignored
 cargo test --locked --release --test demonstrations -- --include-ignored
+cargo test --locked --release --test learner -- --include-ignored
 
 step "benchmarks and examples build (they are run by hand: cargo bench)"
 cargo build --locked --release --benches --examples

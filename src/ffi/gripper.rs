@@ -259,6 +259,25 @@ pub unsafe extern "C" fn gmc_gripper_load_urdf(
     })
 }
 
+/// Makes the bundled parallel-jaw gripper (a URDF of boxes built into the library: palm, two
+/// prismatic fingers closing along ±y, approach along +z, the grasp frame `gripper_frame`
+/// midway between the pads; 0.085 m open) with its default grasp spec. `*out` is written only
+/// on success; free it with `gmc_gripper_free`.
+///
+/// # Safety
+/// `out` is NULL or valid for writing one pointer.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_gripper_new_bundled(out: *mut *const gmc_gripper) -> gmc_status {
+    ffi_guard!({
+        let out = Output::new(out, "out")?;
+        let gripper = crate::assets::parallel_jaw_gripper().map_err(gripper_error)?;
+        // SAFETY: per the contract.
+        unsafe { out.write(gmc_gripper::into_handle(Arc::new(gripper))) };
+        Ok(())
+    })
+}
+
 /// Releases a gripper handle; NULL is fine. Evaluators made from it keep working. Must not be
 /// called twice for one handle.
 ///

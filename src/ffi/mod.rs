@@ -13,6 +13,7 @@ mod evaluator;
 mod gripper;
 mod gws;
 mod handle;
+mod learner;
 mod object;
 mod pointer;
 mod pose;
@@ -34,16 +35,23 @@ pub use evaluator::{
 pub use gripper::{
     GMC_JOINT_CONTINUOUS, GMC_JOINT_FIXED, GMC_JOINT_PRISMATIC, GMC_JOINT_REVOLUTE, gmc_closing_joint,
     gmc_gripper, gmc_gripper_counts, gmc_gripper_free, gmc_gripper_joint, gmc_gripper_joint_name,
-    gmc_gripper_link_name, gmc_gripper_load_urdf, gmc_gripper_options, gmc_gripper_options_default,
-    gmc_joint_info,
+    gmc_gripper_link_name, gmc_gripper_load_urdf, gmc_gripper_new_bundled, gmc_gripper_options,
+    gmc_gripper_options_default, gmc_joint_info,
 };
 pub use gws::{
     GMC_GWS_MAX_WRENCHES, GMC_GWS_METHOD_FAST, GMC_GWS_METHOD_HULL, gmc_contact, gmc_gws_evaluate,
     gmc_gws_params, gmc_gws_params_default, gmc_gws_result,
 };
+pub use learner::{
+    GMC_BIAS_IMPARTIAL, GMC_BIAS_STRONG, GMC_BIAS_WEAK, gmc_chain_sample, gmc_learned_grasp, gmc_learner,
+    gmc_learner_chain, gmc_learner_free, gmc_learner_grasps, gmc_learner_new, gmc_learner_options,
+    gmc_learner_options_default, gmc_learner_progress, gmc_learner_progress_fn, gmc_learner_run,
+    gmc_learner_statistics, gmc_learner_stats,
+};
 pub use object::{
     gmc_object, gmc_object_free, gmc_object_from_triangles, gmc_object_info, gmc_object_load_mesh,
-    gmc_object_options, gmc_object_options_default, gmc_object_properties, gmc_object_warning,
+    gmc_object_new_bundled, gmc_object_options, gmc_object_options_default, gmc_object_properties,
+    gmc_object_warning,
 };
 pub use pose::{
     gmc_pose, gmc_pose_compose, gmc_pose_from_dual_quaternion, gmc_pose_from_matrix, gmc_pose_inverse,

@@ -5,7 +5,9 @@ use std::sync::Arc;
 
 use super::error::FfiError;
 use super::gmc_status;
-use super::pointer::{Output, item_at, read_path, read_sized, read_slice, write_default, write_str};
+use super::pointer::{
+    Output, item_at, read_path, read_sized, read_slice, read_str, write_default, write_str,
+};
 use super::shared::SharedHandle;
 use crate::geometry::{MeshErrorKind, TriangleMesh};
 use crate::object::{GraspObject, ObjectError, ObjectOptions};
@@ -136,6 +138,42 @@ pub unsafe extern "C" fn gmc_object_load_mesh(
         // SAFETY: per the contract.
         let path = unsafe { read_path(path, "path") }?;
         let object = GraspObject::load(&path, &options_of(options)?).map_err(|e| object_error(e, false))?;
+        // SAFETY: per the contract.
+        unsafe { out.write(gmc_object::into_handle(Arc::new(object))) };
+        Ok(())
+    })
+}
+
+/// Makes one of the bundled objects, by `name`: `"pitcher"`, `"pan"` or `"plate"` (closed
+/// meshes built into the library, in metres, z up, origin at the centre of the base), read
+/// with `options` (NULL = the defaults). `GMC_STATUS_INVALID_ARGUMENT` for another name.
+/// `*out` is written only on success; free it with `gmc_object_free`.
+///
+/// # Safety
+/// `name` is NULL or a NUL-terminated string; `options` NULL or filled; `out` NULL or valid
+/// for writing one pointer.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_object_new_bundled(
+    name: *const c_char,
+    options: *const gmc_object_options,
+    out: *mut *const gmc_object,
+) -> gmc_status {
+    ffi_guard!({
+        let out = Output::new(out, "out")?;
+        // SAFETY: per the contract.
+        let name = unsafe { read_str(name, "name") }?;
+        let mesh = crate::assets::object_mesh(name).ok_or_else(|| {
+            FfiError::invalid_argument(
+                "name",
+                format!(
+                    "no bundled object is called {name:?} (there are {})",
+                    crate::assets::OBJECT_NAMES.join(", ")
+                ),
+            )
+        })?;
+        let object =
+            GraspObject::from_mesh(mesh, &options_of(options)?).map_err(|e| object_error(e, true))?;
         // SAFETY: per the contract.
         unsafe { out.write(gmc_object::into_handle(Arc::new(object))) };
         Ok(())

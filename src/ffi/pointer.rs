@@ -140,6 +140,36 @@ pub(crate) unsafe fn write_str(
     Ok(())
 }
 
+/// Copies `items` into the caller's array `out` of `capacity` elements, writing their number to
+/// `out_count` in any case; `Err(BufferTooSmall)` with nothing copied when they do not fit.
+/// `out` may be NULL when `capacity` is 0 (to ask for the count).
+///
+/// # Safety
+/// `out` is valid for writing `capacity` elements; `out_count` is NULL or valid for one
+/// `size_t`.
+pub(crate) unsafe fn write_items<T: Copy>(
+    items: &[T],
+    out: *mut T,
+    capacity: usize,
+    out_count: *mut usize,
+) -> Result<(), FfiError> {
+    let out_count = Output::new(out_count, "out_count")?;
+    if out.is_null() && capacity > 0 {
+        return Err(FfiError::null_pointer("out"));
+    }
+    // SAFETY: per the caller's contract.
+    unsafe { out_count.write(items.len()) };
+    if capacity < items.len() {
+        return Err(FfiError {
+            status: super::gmc_status::BufferTooSmall,
+            message: format!("the buffer holds {capacity} items; {} are needed", items.len()),
+        });
+    }
+    // SAFETY: `out` holds capacity >= items.len() elements per the caller's contract.
+    unsafe { std::ptr::copy_nonoverlapping(items.as_ptr(), out, items.len()) };
+    Ok(())
+}
+
 /// The `struct_size` a caller declared at the start of a struct, refused when below `minimum`
 /// (the first published layout).
 ///

@@ -1,0 +1,259 @@
+/* The grasp learner through the C API, over a quality callback with two grasp regions (fast
+ * enough for valgrind): runs, continuation equal to one run, cancellation from the progress
+ * callback, a failing callback (CALLBACK_FAILED, chain kept, run continued), copying grasps
+ * and the chain (BUFFER_TOO_SMALL), the statistics, bad options and NULL arguments; and the
+ * bundled gripper and objects. */
+#include <stdint.h>
+
+#include "gmc_check.h"
+
+/* Two regions of valid grasps: within 2 cm and 0.3 rad of two poses. */
+static const gmc_pose HANDLES[2] = {
+    {{0.05, 0.0, 0.1}, {1.0, 0.0, 0.0, 0.0}},
+    {{-0.05, 0.02, 0.08}, {0.8775825618903728, 0.0, 0.479425538604203, 0.0}},
+};
+
+typedef struct quality_state {
+  long calls;
+  long fail_at; /* the call that fails with code 42; -1 = never */
+  int destroyed;
+} quality_state;
+
+static double region_quality(const gmc_pose *grasp, const gmc_pose *handle) {
+  double offset = 0.0, dot = 0.0, turn;
+  int k;
+  for (k = 0; k < 3; k++) offset += pow((grasp->position[k] - handle->position[k]) / 0.02, 2.0);
+  for (k = 0; k < 4; k++) dot += grasp->orientation[k] * handle->orientation[k];
+  turn = 2.0 * acos(fmin(1.0, fabs(dot))) / 0.3;
+  return fmax(0.0, 1.0 - offset - turn * turn);
+}
+
+static int32_t two_regions(void *user_data, const gmc_pose *grasp, double *quality) {
+  quality_state *state = (quality_state *)user_data;
+  if (state->calls++ == state->fail_at) return 42;
+  *quality = fmax(region_quality(grasp, &HANDLES[0]), region_quality(grasp, &HANDLES[1]));
+  return 0;
+}
+
+static void count_destroy(void *user_data) { ((quality_state *)user_data)->destroyed++; }
+
+static const gmc_evaluator *make_evaluator(quality_state *state) {
+  gmc_quality_callback callback;
+  const gmc_evaluator *evaluator = NULL;
+  callback.struct_size = sizeof callback;
+  callback.user_data = state;
+  callback.evaluate = two_regions;
+  callback.destroy = count_destroy;
+  CHECK_OK(gmc_evaluator_new_quality_callback(&callback, &evaluator));
+  return evaluator;
+}
+
+/* Demonstrations a few millimetres from the region centres. */
+static void demonstrations(gmc_pose out[4]) {
+  int i;
+  for (i = 0; i < 4; i++) {
+    out[i] = HANDLES[i % 2];
+    out[i].position[0] += 0.001 * (i + 2) * (i % 2 ? -1.0 : 1.0);
+  }
+}
+
+static gmc_learner_options small_options(uint64_t seed) {
+  gmc_learner_options options;
+  CHECK_OK(gmc_learner_options_default(&options));
+  options.seed = seed;
+  options.sketch_seed = seed;
+  options.sketch_size = 200;
+  options.dart_radius = 2.5;
+  return options;
+}
+
+static gmc_learner *make_learner(const gmc_evaluator *evaluator, const gmc_learner_options *options) {
+  gmc_pose demos[4];
+  gmc_learner *learner = NULL;
+  demonstrations(demos);
+  CHECK_OK(gmc_learner_new(evaluator, demos, 4, options, &learner));
+  return learner;
+}
+
+#define ITERATIONS 400
+
+static gmc_chain_sample whole[ITERATIONS], parts[ITERATIONS];
+static gmc_learned_grasp grasps[ITERATIONS];
+
+typedef struct progress_log {
+  int calls;
+  uint64_t stop_at; /* samples_done that cancels; 0 = never */
+  gmc_learner_progress last;
+} progress_log;
+
+static int32_t record_progress(void *user_data, const gmc_learner_progress *progress) {
+  progress_log *log = (progress_log *)user_data;
+  log->calls++;
+  log->last = *progress;
+  return log->stop_at != 0 && progress->samples_done == log->stop_at ? 9 : 0;
+}
+
+static void runs_continue_and_cancel(void) {
+  quality_state state = {0, -1, 0};
+  const gmc_evaluator *evaluator = make_evaluator(&state);
+  gmc_learner_options options = small_options(3);
+  gmc_learner *one = make_learner(evaluator, &options), *two = make_learner(evaluator, &options);
+  progress_log log = {0, 150, {0, 0, 0, 0, 0, 0}};
+  size_t count = 0, i;
+  gmc_learner_statistics stats;
+
+  CHECK_OK(gmc_learner_run(one, ITERATIONS, NULL, NULL));
+  CHECK_OK(gmc_learner_chain(one, whole, ITERATIONS, &count));
+  CHECK(count == ITERATIONS);
+
+  /* Cancelled after 150 samples, then continued: the chain of one run. */
+  CHECK_STATUS(gmc_learner_run(two, ITERATIONS, record_progress, &log), GMC_STATUS_CANCELLED, "returned 9");
+  CHECK(log.calls == 100 + 150);
+  CHECK(log.last.struct_size == sizeof(gmc_learner_progress));
+  CHECK(log.last.burn_in_done == 100 && log.last.burn_in == 100);
+  CHECK(log.last.samples_done == 150 && log.last.samples_planned == ITERATIONS);
+  log.stop_at = 0;
+  CHECK_OK(gmc_learner_run(two, ITERATIONS - 150, record_progress, &log));
+  CHECK_OK(gmc_learner_chain(two, parts, ITERATIONS, &count));
+  CHECK(count == ITERATIONS);
+  CHECK(memcmp(whole, parts, sizeof whole) == 0);
+
+  /* Every state of the chain is a valid grasp with the callback's quality. */
+  for (i = 0; i < ITERATIONS; i++) {
+    double quality = fmax(region_quality(&whole[i].pose, &HANDLES[0]), region_quality(&whole[i].pose, &HANDLES[1]));
+    CHECK(whole[i].quality > 0.0 && whole[i].quality == quality);
+  }
+
+  /* Grasps: asking for the count, too small a buffer, then all of them. */
+  CHECK_STATUS(gmc_learner_grasps(one, NULL, 0, &count), GMC_STATUS_BUFFER_TOO_SMALL, "needed");
+  CHECK(count > 30 && count <= ITERATIONS);
+  CHECK_STATUS(gmc_learner_grasps(one, grasps, count - 1, &count), GMC_STATUS_BUFFER_TOO_SMALL, "needed");
+  CHECK_OK(gmc_learner_grasps(one, grasps, ITERATIONS, &count));
+  {
+    uint64_t visits = 0;
+    for (i = 0; i < count; i++) visits += grasps[i].visits;
+    CHECK(visits == ITERATIONS);
+    CHECK(grasps[0].first_iteration == 0);
+  }
+
+  memset(&stats, 0, sizeof stats);
+  stats.struct_size = sizeof stats;
+  CHECK_OK(gmc_learner_stats(one, &stats));
+  CHECK(stats.iterations == ITERATIONS && stats.burn_in_iterations == 100);
+  CHECK(stats.distinct_grasps == count);
+  CHECK(stats.local_proposals + stats.darts_attempted == ITERATIONS);
+  CHECK(stats.darts_accepted > 0);
+  CHECK(stats.sketch_points == 200 && stats.sketch_valid == 0 && stats.sketch_evaluations >= 200);
+  CHECK(stats.valid_demonstrations == 4 && stats.evaluations_failed == 0);
+  CHECK(stats.evaluations_collision == 0 && stats.evaluations_no_contact == 0);
+  CHECK(stats.grasp_spread > 0.0 && stats.kernel_width > 0.0 && stats.proposal_scale > 0.0);
+  CHECK(stats.evaluating_seconds <= stats.elapsed_seconds);
+
+  gmc_learner_free(one);
+  gmc_learner_free(two);
+  /* The learners held the evaluator: it goes, and the callback's destroy runs, only now. */
+  CHECK(state.destroyed == 0);
+  gmc_evaluator_free(evaluator);
+  CHECK(state.destroyed == 1);
+}
+
+static void a_failing_callback_keeps_the_chain(void) {
+  quality_state state = {0, -1, 0};
+  const gmc_evaluator *evaluator = make_evaluator(&state);
+  gmc_learner_options options = small_options(5);
+  gmc_learner *learner = make_learner(evaluator, &options);
+  size_t kept = 0, count = 0;
+  gmc_evaluator_free(evaluator); /* the learner keeps it alive */
+  CHECK(state.destroyed == 0);
+  CHECK_OK(gmc_learner_run(learner, 50, NULL, NULL));
+  state.fail_at = state.calls + 3;
+  CHECK_STATUS(gmc_learner_run(learner, 500, NULL, NULL), GMC_STATUS_CALLBACK_FAILED, "42");
+  CHECK_STATUS(gmc_learner_chain(learner, NULL, 0, &kept), GMC_STATUS_BUFFER_TOO_SMALL, "needed");
+  CHECK(kept >= 50 && kept < 550);
+  CHECK_OK(gmc_learner_run(learner, 100, NULL, NULL));
+  CHECK_STATUS(gmc_learner_chain(learner, NULL, 0, &count), GMC_STATUS_BUFFER_TOO_SMALL, "needed");
+  CHECK(count == kept + 100);
+  gmc_learner_free(learner);
+  CHECK(state.destroyed == 1);
+}
+
+static void bad_arguments(void) {
+  quality_state state = {0, -1, 0};
+  const gmc_evaluator *evaluator = make_evaluator(&state);
+  gmc_pose demos[4];
+  gmc_learner_options options = small_options(1);
+  gmc_learner *learner = NULL;
+  gmc_learner_statistics stats;
+  size_t count = 0;
+  demonstrations(demos);
+
+  CHECK_STATUS(gmc_learner_options_default(NULL), GMC_STATUS_NULL_POINTER, "out");
+  CHECK_STATUS(gmc_learner_new(NULL, demos, 4, &options, &learner), GMC_STATUS_NULL_POINTER, "evaluator");
+  CHECK_STATUS(gmc_learner_new(evaluator, NULL, 4, &options, &learner), GMC_STATUS_NULL_POINTER, "demonstrations");
+  CHECK_STATUS(gmc_learner_new(evaluator, demos, 4, &options, NULL), GMC_STATUS_NULL_POINTER, "out");
+  CHECK_STATUS(gmc_learner_new(evaluator, demos, 0, &options, &learner), GMC_STATUS_INVALID_ARGUMENT, "count");
+  demos[2].position[1] = NAN;
+  CHECK_STATUS(gmc_learner_new(evaluator, demos, 4, &options, &learner), GMC_STATUS_INVALID_ARGUMENT,
+               "demonstrations[2]");
+  demonstrations(demos);
+  options.bias = 7;
+  CHECK_STATUS(gmc_learner_new(evaluator, demos, 4, &options, &learner), GMC_STATUS_INVALID_ARGUMENT, "options.bias");
+  options = small_options(1);
+  options.algorithm = 9;
+  CHECK_STATUS(gmc_learner_new(evaluator, demos, 4, &options, &learner), GMC_STATUS_INVALID_ARGUMENT,
+               "options.algorithm");
+  options = small_options(1);
+  options.translation_weight = -1.0;
+  CHECK_STATUS(gmc_learner_new(evaluator, demos, 4, &options, &learner), GMC_STATUS_INVALID_ARGUMENT,
+               "options.translation_weight");
+  options = small_options(1);
+  options.dart_probability = NAN;
+  CHECK_STATUS(gmc_learner_new(evaluator, demos, 4, &options, &learner), GMC_STATUS_INVALID_ARGUMENT,
+               "options.dart_probability");
+  options = small_options(1);
+  options.struct_size = 8;
+  CHECK_STATUS(gmc_learner_new(evaluator, demos, 4, &options, &learner), GMC_STATUS_INVALID_ARGUMENT, "options");
+  CHECK(learner == NULL);
+  CHECK(state.calls == 0); /* every refusal came before any evaluation */
+
+  CHECK_STATUS(gmc_learner_run(NULL, 10, NULL, NULL), GMC_STATUS_NULL_POINTER, "l");
+  CHECK_STATUS(gmc_learner_grasps(NULL, NULL, 0, &count), GMC_STATUS_NULL_POINTER, "l");
+  CHECK_STATUS(gmc_learner_chain(NULL, NULL, 0, &count), GMC_STATUS_NULL_POINTER, "l");
+  memset(&stats, 0, sizeof stats);
+  stats.struct_size = sizeof stats;
+  CHECK_STATUS(gmc_learner_stats(NULL, &stats), GMC_STATUS_NULL_POINTER, "l");
+  options = small_options(1);
+  learner = make_learner(evaluator, &options);
+  CHECK_STATUS(gmc_learner_stats(learner, NULL), GMC_STATUS_NULL_POINTER, "out");
+  stats.struct_size = 4;
+  CHECK_STATUS(gmc_learner_stats(learner, &stats), GMC_STATUS_INVALID_ARGUMENT, "out");
+  CHECK_STATUS(gmc_learner_grasps(learner, NULL, 3, &count), GMC_STATUS_NULL_POINTER, "out");
+  CHECK_STATUS(gmc_learner_grasps(learner, grasps, 3, NULL), GMC_STATUS_NULL_POINTER, "out_count");
+  gmc_learner_free(learner);
+  gmc_learner_free(NULL);
+  gmc_evaluator_free(evaluator);
+}
+
+static void bundled_assets(void) {
+  const gmc_gripper *gripper = NULL;
+  const gmc_object *object = NULL;
+  gmc_object_info info;
+  CHECK_OK(gmc_gripper_new_bundled(&gripper));
+  CHECK_OK(gmc_object_new_bundled("plate", NULL, &object));
+  memset(&info, 0, sizeof info);
+  CHECK_OK(gmc_object_properties(object, &info));
+  CHECK(info.triangle_count > 1000 && info.bounds_max[2] > 0.015 && info.bounds_max[2] < 0.025);
+  CHECK_STATUS(gmc_object_new_bundled("teapot", NULL, &object), GMC_STATUS_INVALID_ARGUMENT, "pitcher, pan, plate");
+  CHECK_STATUS(gmc_object_new_bundled(NULL, NULL, &object), GMC_STATUS_NULL_POINTER, "name");
+  CHECK_STATUS(gmc_gripper_new_bundled(NULL), GMC_STATUS_NULL_POINTER, "out");
+  gmc_object_free(object);
+  gmc_gripper_free(gripper);
+}
+
+int main(void) {
+  runs_continue_and_cancel();
+  a_failing_callback_keeps_the_chain();
+  bad_arguments();
+  bundled_assets();
+  return gmc_check_finish("test_learner");
+}
