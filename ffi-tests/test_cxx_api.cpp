@@ -567,6 +567,71 @@ void sampler() {
   CHECK_ERROR(graspmc::Sampler::euclidean({0.0}, nullptr), GMC_STATUS_NULL_POINTER, "log_density");
 }
 
+// The learner over a quality with one region of valid grasps: within 2 cm and 0.3 rad of a
+// pose.
+void learner() {
+  const graspmc::Pose centre{{0.02, 0.0, 0.1}, {1.0, 0.0, 0.0, 0.0}};
+  int calls = 0;
+  int fail_at = 0;
+  const graspmc::Evaluator evaluator = graspmc::Evaluator::from_quality([&](const graspmc::Pose &grasp) {
+    calls++;
+    if (calls == fail_at) throw Boom{calls};
+    double offset = 0.0, dot = 0.0;
+    for (int k = 0; k < 3; k++) offset += std::pow((grasp.position[k] - centre.position[k]) / 0.02, 2.0);
+    for (int k = 0; k < 4; k++) dot += grasp.orientation[k] * centre.orientation[k];
+    const double turn = 2.0 * std::acos(std::fmin(1.0, std::fabs(dot))) / 0.3;
+    return std::fmax(0.0, 1.0 - offset - turn * turn);
+  });
+  std::vector<graspmc::Pose> demonstrations(2, centre);
+  demonstrations[1].position[1] += 0.004;
+  graspmc::LearnerOptions options = graspmc::learner_options_default();
+  CHECK(options.burn_in == 100 && options.bias == GMC_BIAS_IMPARTIAL && options.dart_radius == 0.7);
+  options.sketch_size = 100;
+  options.seed = 4;
+
+  graspmc::Learner learner = graspmc::Learner::create(evaluator, demonstrations, options);
+  std::vector<graspmc::LearnerProgress> reports;
+  CHECK(!learner.run(300, [&](const graspmc::LearnerProgress &progress) {
+    reports.push_back(progress);
+    return progress.samples_done < 40;
+  }));
+  CHECK(reports.size() == 140 && reports.back().samples_done == 40);
+  CHECK(learner.chain().size() == 40);
+  CHECK(learner.run(60));
+  const std::vector<graspmc::ChainSample> chain = learner.chain();
+  CHECK(chain.size() == 100);
+  for (const graspmc::ChainSample &sample : chain) CHECK(sample.quality > 0.0);
+  const std::vector<graspmc::LearnedGrasp> grasps = learner.grasps();
+  const graspmc::LearnerStatistics stats = learner.stats();
+  CHECK(!grasps.empty() && stats.distinct_grasps == grasps.size() && stats.iterations == 100);
+  uint64_t visits = 0;
+  for (const graspmc::LearnedGrasp &grasp : grasps) visits += grasp.visits;
+  CHECK(visits == 100);
+
+  // A throw in the progress function and one in the evaluator come through; the chain stands
+  // and goes on.
+  CHECK_BOOM(learner.run(10, [](const graspmc::LearnerProgress &) -> bool { throw Boom{77}; }), 77);
+  CHECK(learner.chain().size() == 101);
+  fail_at = calls + 2;
+  CHECK_BOOM(learner.run(50), fail_at);
+  const std::size_t kept = learner.chain().size();
+  CHECK(kept >= 101 && kept < 151);
+  CHECK(learner.run(5) && learner.chain().size() == kept + 5);
+
+  graspmc::LearnerOptions bad = options;
+  bad.bias = 9;
+  CHECK_ERROR(graspmc::Learner::create(evaluator, demonstrations, bad), GMC_STATUS_INVALID_ARGUMENT, "options.bias");
+  CHECK_ERROR(graspmc::Learner::create(evaluator, {}, options), GMC_STATUS_INVALID_ARGUMENT, "count");
+  graspmc::Learner moved = std::move(learner);
+  CHECK(!learner && moved);
+  CHECK_ERROR(learner.run(1), GMC_STATUS_NULL_POINTER, "");
+
+  const graspmc::Object plate = graspmc::Object::bundled("plate");
+  CHECK(plate.properties().triangle_count > 1000);
+  CHECK(graspmc::Gripper::bundled().finger_count() == 2);
+  CHECK_ERROR(graspmc::Object::bundled("teapot"), GMC_STATUS_INVALID_ARGUMENT, "pitcher, pan, plate");
+}
+
 void move_semantics() {
   graspmc::Gripper a = box_gripper();
   const gmc_gripper *raw = a.get();
@@ -622,6 +687,7 @@ int main() {
   contact_callback();
   exceptions_per_thread();
   sampler();
+  learner();
   move_semantics();
   return gmc_check_finish("test_cxx_api");
 }

@@ -8,8 +8,8 @@
  * - A C function that fails throws graspmc::Error, which carries the gmc_status (status())
  *   and the library's message for this thread (what()). Nothing else is thrown by this layer
  *   except std::bad_alloc and exceptions of the caller's own callbacks (below).
- * - Every opaque C handle has a move-only RAII class (Gripper, Object, Evaluator, Sampler)
- *   that frees it in its destructor; get() gives the raw handle for the C API. A moved-from
+ * - Every opaque C handle has a move-only RAII class (Gripper, Object, Evaluator, Sampler,
+ *   Learner) that frees it in its destructor; get() gives the raw handle for the C API. A moved-from
  *   object holds no handle (get() == nullptr, operator bool false); using it throws Error
  *   with GMC_STATUS_NULL_POINTER.
  * - Plain data are the C structs themselves (graspmc::Pose is gmc_pose, ...); *_default()
@@ -72,6 +72,16 @@ using Demonstration = gmc_demonstration;
 using SamplerOptions = gmc_sampler_options;
 /// What a sampler has done (see gmc_sampler_stats).
 using SamplerStats = gmc_sampler_stats;
+/// How a learner is set up (see gmc_learner_options).
+using LearnerOptions = gmc_learner_options;
+/// Where a learner's run is (see gmc_learner_progress).
+using LearnerProgress = gmc_learner_progress;
+/// What a learner did and found (see gmc_learner_statistics).
+using LearnerStatistics = gmc_learner_statistics;
+/// A learned grasp (see gmc_learned_grasp).
+using LearnedGrasp = gmc_learned_grasp;
+/// One post-burn-in state of a learner's chain (see gmc_chain_sample).
+using ChainSample = gmc_chain_sample;
 
 /// A failed graspmc call: its status and the library's message.
 class Error : public std::runtime_error {
@@ -341,6 +351,13 @@ class Gripper : public detail::UniqueHandle<const gmc_gripper, gmc_gripper_free>
   /// Takes ownership of a handle from gmc_gripper_load_urdf (nullptr gives an empty Gripper).
   explicit Gripper(const gmc_gripper *handle) noexcept : UniqueHandle(handle) {}
 
+  /// The bundled parallel-jaw gripper with its default grasp spec (gmc_gripper_new_bundled).
+  [[nodiscard]] static Gripper bundled() {
+    const gmc_gripper *handle = nullptr;
+    detail::check(gmc_gripper_new_bundled(&handle));
+    return Gripper(handle);
+  }
+
   /// Loads `path` with the default options (gmc_gripper_load_urdf); Error names the file.
   [[nodiscard]] static Gripper load_urdf(const std::string &path) {
     const gmc_gripper *handle = nullptr;
@@ -431,6 +448,14 @@ class Object : public detail::UniqueHandle<const gmc_object, gmc_object_free> {
  public:
   /// Takes ownership of a handle from gmc_object_load_mesh or gmc_object_from_triangles.
   explicit Object(const gmc_object *handle) noexcept : UniqueHandle(handle) {}
+
+  /// The bundled object `name`: "pitcher", "pan" or "plate" (gmc_object_new_bundled); Error
+  /// with GMC_STATUS_INVALID_ARGUMENT for another name.
+  [[nodiscard]] static Object bundled(const std::string &name, const ObjectOptions &options = object_options_default()) {
+    const gmc_object *handle = nullptr;
+    detail::check(gmc_object_new_bundled(name.c_str(), &options, &handle));
+    return Object(handle);
+  }
 
   /// Loads an STL, OBJ or DAE mesh (gmc_object_load_mesh); Error (GMC_STATUS_IO_ERROR,
   /// GMC_STATUS_PARSE_ERROR, ...) names the file.
@@ -759,6 +784,90 @@ class Sampler : public detail::UniqueHandle<gmc_sampler, gmc_sampler_free> {
 
   std::size_t dim_ = 0;
   SamplerStats stats_{};
+};
+
+// ---------------------------------------------------------------------------------------------
+// The grasp learner
+
+/// The paper's learner parameters (gmc_learner_options_default).
+[[nodiscard]] inline LearnerOptions learner_options_default() {
+  LearnerOptions options;
+  detail::check(gmc_learner_options_default(&options));
+  return options;
+}
+
+/// Called after every iteration of Learner::run(); return false to stop the run there.
+using ProgressFunction = std::function<bool(const LearnerProgress &)>;
+
+/// The grasp learner (gmc_learner): one chain on grasp poses over an evaluator, started at the
+/// best demonstration, with Kameleon (or random-walk) steps and darts between the
+/// demonstrations. Used by one thread at a time; keeps its own reference to the evaluator.
+class Learner : public detail::UniqueHandle<gmc_learner, gmc_learner_free> {
+ public:
+  /// Takes ownership of a handle from gmc_learner_new.
+  explicit Learner(gmc_learner *handle) noexcept : UniqueHandle(handle) {}
+
+  /// A learner over `evaluator` from `demonstrations` (gmc_learner_new): evaluates them and
+  /// draws the rough sketch, so it takes a while. An exception of the evaluator's callback
+  /// propagates from here and from run().
+  [[nodiscard]] static Learner create(const Evaluator &evaluator, const std::vector<Pose> &demonstrations,
+                                      const LearnerOptions &options = learner_options_default()) {
+    gmc_learner *handle = nullptr;
+    detail::check(gmc_learner_new(evaluator.get(), demonstrations.data(), demonstrations.size(), &options, &handle));
+    return Learner(handle);
+  }
+
+  /// Runs the burn-in (on the first run) and `iterations` post-burn-in iterations
+  /// (gmc_learner_run), calling `progress` after each unless it is empty. Returns true when
+  /// every iteration ran, false when `progress` returned false (the iterations done stand; a
+  /// later run continues). An exception from `progress` or the evaluator stops the run and
+  /// propagates; the chain so far stands then too.
+  bool run(std::size_t iterations, const ProgressFunction &progress = {}) {
+    const ProgressFunction *function = progress ? &progress : nullptr;
+    const gmc_status status = gmc_learner_run(get(), iterations, function ? &progress_trampoline : nullptr,
+                                              const_cast<ProgressFunction *>(function));
+    if (status == GMC_STATUS_CANCELLED) {
+      std::exception_ptr pending = std::exchange(detail::pending_exception, nullptr);
+      if (pending) std::rethrow_exception(pending);
+      return false;
+    }
+    detail::check(status);
+    return true;
+  }
+
+  /// The learned grasps: distinct valid states of the post-burn-in chain (gmc_learner_grasps).
+  [[nodiscard]] std::vector<LearnedGrasp> grasps() const { return copy_items<LearnedGrasp>(&gmc_learner_grasps); }
+
+  /// The post-burn-in chain, one state per iteration (gmc_learner_chain).
+  [[nodiscard]] std::vector<ChainSample> chain() const { return copy_items<ChainSample>(&gmc_learner_chain); }
+
+  /// What the learner did and found so far (gmc_learner_stats).
+  [[nodiscard]] LearnerStatistics stats() const {
+    LearnerStatistics stats{};
+    stats.struct_size = sizeof(LearnerStatistics);
+    detail::check(gmc_learner_stats(get(), &stats));
+    return stats;
+  }
+
+ private:
+  /// gmc_learner_progress_fn: 0 to go on, 1 to stop, detail::callback_threw with the
+  /// exception kept.
+  static int32_t progress_trampoline(void *user_data, const gmc_learner_progress *progress) noexcept {
+    return detail::guard_callback([&]() -> int32_t {
+      return (*static_cast<const ProgressFunction *>(user_data))(*progress) ? 0 : 1;
+    });
+  }
+
+  /// Copies a list through a gmc_learner_* copy function with the buffer-too-small protocol.
+  template <typename Item, typename Copy>
+  std::vector<Item> copy_items(Copy copy) const {
+    std::size_t count = 0;
+    const gmc_status status = copy(get(), nullptr, 0, &count);
+    if (status != GMC_STATUS_BUFFER_TOO_SMALL) detail::check(status);
+    std::vector<Item> items(count);
+    detail::check(copy(get(), items.data(), items.size(), &count));
+    return items;
+  }
 };
 
 }  // namespace graspmc
