@@ -1,7 +1,7 @@
 # Example programs that use an installed graspmc, as a user's own project would:
 #
 #   cmake -S examples-c -B build-examples -DCMAKE_PREFIX_PATH=/where/graspmc/is/installed
-#   cmake --build build-examples && ./build-examples/map_grasp && ./build-examples/evaluate_grasp
+#   cmake --build build-examples && ./build-examples/map_grasp && ./build-examples/learn_grasps
 cmake_minimum_required(VERSION 3.22)
 project(graspmc_examples LANGUAGES C CXX)
 
@@ -12,6 +12,18 @@ add_executable(map_grasp map_grasp.c)
 set_target_properties(map_grasp PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
 target_compile_options(map_grasp PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(map_grasp PRIVATE GraspMC::graspmc)
+
+# C: learn grasps of a bundled object with the bundled gripper (graspmc.h).
+add_executable(learn_grasps learn_grasps.c)
+set_target_properties(learn_grasps PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
+target_compile_options(learn_grasps PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(learn_grasps PRIVATE GraspMC::graspmc)
+
+# C: the learner over a quality function of the caller's own (graspmc.h).
+add_executable(quality_callback quality_callback.c)
+set_target_properties(quality_callback PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
+target_compile_options(quality_callback PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(quality_callback PRIVATE GraspMC::graspmc m)
 
 # C++17: evaluate grasps through a contact callback (graspmc.hpp).
 add_executable(evaluate_grasp evaluate_grasp.cpp)

@@ -94,6 +94,13 @@ off-centre grasp: valid, 4 contacts, epsilon 0.066177
 turned grasp: no contact, 0 contacts, epsilon 0.000000"
 check_lines "$expected_c" "$prefix/examples/map_grasp"
 check_lines "$expected_cxx" "$prefix/examples/evaluate_grasp"
+# The learner through the C API on the bundled plate, and over a quality function of the
+# caller's own (which checks its own grasps and fails otherwise).
+learned=$("$prefix/examples/learn_grasps" plate 300)
+echo "$learned"
+grep -qxF "plate: 5 demonstrations" <<<"$learned" && grep -qE "^[1-9][0-9]* distinct grasps in 300 iterations" <<<"$learned" \
+  || { echo "error: learn_grasps did not learn grasps of the plate" >&2; exit 1; }
+"$prefix/examples/quality_callback"
 export PKG_CONFIG_PATH="$prefix/usr/lib/pkgconfig"
 # shellcheck disable=SC2046 # word splitting of the pkg-config flags is intended
 cc -std=c11 -Wall -Wextra -Werror examples-c/map_grasp.c -o "$prefix/map_grasp_pc" $(pkg-config --cflags --libs graspmc)
