@@ -39,11 +39,13 @@ set(GRASPMC_REALNAME "libgraspmc.so.${PROJECT_VERSION}")
 # Native libraries the Rust staticlib needs (`cargo rustc -- --print native-static-libs`).
 set(GRASPMC_STATIC_DEPENDENCIES gcc_s util rt pthread m dl c)
 
-set(_cargo_flags --release --lib)
+set(GRASPMC_CARGO_PROFILE "release" CACHE STRING
+    "The cargo profile the library is built with (the tests use `ci`: release with debug assertions)")
+set(_cargo_flags --profile "${GRASPMC_CARGO_PROFILE}" --lib)
 if(GRASPMC_OFFLINE)
   list(APPEND _cargo_flags --offline --locked)
 endif()
-set(_cargo_out "${GRASPMC_CARGO_TARGET_DIR}/release")
+set(_cargo_out "${GRASPMC_CARGO_TARGET_DIR}/${GRASPMC_CARGO_PROFILE}")
 set(_lib_dir "${CMAKE_BINARY_DIR}/lib")
 file(GLOB_RECURSE _rust_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.rs")
 
@@ -59,7 +61,7 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -E copy "${_cargo_out}/libgraspmc.a" "${_lib_dir}/libgraspmc.a"
   DEPENDS ${_rust_sources} "${CMAKE_CURRENT_SOURCE_DIR}/Cargo.toml" "${CMAKE_CURRENT_SOURCE_DIR}/build.rs"
   BYPRODUCTS "${_lib_dir}/${GRASPMC_SONAME}" "${_lib_dir}/libgraspmc.so"
-  COMMENT "cargo build --release --lib (graspmc ${PROJECT_VERSION})"
+  COMMENT "cargo build --profile ${GRASPMC_CARGO_PROFILE} --lib (graspmc ${PROJECT_VERSION})"
   USES_TERMINAL
   VERBATIM)
 add_custom_target(graspmc_cargo ALL DEPENDS "${_lib_dir}/${GRASPMC_REALNAME}" "${_lib_dir}/libgraspmc.a")

@@ -44,19 +44,14 @@ cargo fmt --all -- --check
 step "cargo clippy"
 cargo clippy --locked --all-targets -- -D warnings
 
-step "cargo test (unit, integration, header drift)"
-cargo test --locked
-
-step "long tests in release: GWS fast path vs Qhull on 10,000 sets, sampler statistics, demonstrations, learner"
-cargo test --locked --release --test gws_random -- --ignored
-cargo test --locked --release --test sampler_statistics -- --include-ignored
-cargo test --locked --release --test demonstrations -- --include-ignored
-cargo test --locked --release --test learner -- --include-ignored
+# One optimised build with debug assertions (the `ci` profile) serves every step below.
+step "cargo test: unit, integration, header drift, and the long statistical tests (ci profile)"
+cargo test --locked --profile ci -- --include-ignored
 
 step "benchmarks and examples build (they are run by hand: cargo bench)"
-cargo build --locked --release --benches --examples
+cargo build --locked --profile ci --benches --examples
 
-cmake_common=(-DGRASPMC_CARGO_TARGET_DIR="$root/target")
+cmake_common=(-DGRASPMC_CARGO_TARGET_DIR="$root/target" -DGRASPMC_CARGO_PROFILE=ci)
 
 step "C/C++ tests with AddressSanitizer and UBSan"
 cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Debug -DGRASPMC_SANITIZE=ON "${cmake_common[@]}" >/dev/null
