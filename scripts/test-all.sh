@@ -14,29 +14,15 @@ started=$SECONDS
 step() { printf '\n==> %s (%ds)\n' "$*" $((SECONDS - started)); }
 
 step "system packages"
-missing=()
-command -v cmake >/dev/null || missing+=(cmake)
-command -v valgrind >/dev/null || missing+=(valgrind)
-command -v pkg-config >/dev/null || missing+=(pkg-config)
-command -v c++ >/dev/null || missing+=(g++)
-# bindgen (used by the qhull crate) needs libclang.
-if command -v dpkg-query >/dev/null; then
-  dpkg-query -W -f='${Status}' libclang-dev 2>/dev/null | grep -q 'ok installed' || missing+=(libclang-dev)
-else
-  ldconfig -p 2>/dev/null | grep -q 'libclang-[0-9.]*\.so' || missing+=(libclang-dev)
-fi
-if ((${#missing[@]})); then
-  echo "installing: ${missing[*]}"
-  if [[ $(id -u) -eq 0 ]]; then sudo=(); elif command -v sudo >/dev/null; then sudo=(sudo); else
-    echo "error: missing ${missing[*]}, and neither root nor sudo is available to install them" >&2
-    exit 1
-  fi
-  "${sudo[@]}" apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
-for component in rustfmt clippy; do
-  cargo "${component/rustfmt/fmt}" --version >/dev/null 2>&1 || rustup component add "$component"
-done
+# shellcheck source=scripts/system-packages.sh
+source "$root/scripts/system-packages.sh"
+need_command cmake cmake
+need_command valgrind valgrind
+need_command pkg-config pkg-config
+need_command c++ g++
+need_libclang
+install_missing
+need_rust_components
 
 step "cargo fmt --check"
 cargo fmt --all -- --check
