@@ -1,0 +1,394 @@
+//! `graspmc experiment`: the paper's Table 2 and Fig. 2 on the bundled pitcher, pan and plate.
+//!
+//! Per object: demonstrations ([`demonstrate`](graspmc::evaluate::demonstrate) with the
+//! default options, seeded per object); the random-walk baseline (`--rw-runs` runs, each its
+//! own seed); and Kameleon with darting for each bias over the sweep of `c`, every learner of
+//! one (object, bias) sharing one rough sketch. Every seed is derived from `--seed` and the
+//! work's place in the study (object, bias, c or run), never from the order or the thread it
+//! runs on, so the results do not depend on `--threads`.
+
+mod figures;
+mod files;
+mod table;
+
+use std::ops::ControlFlow;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Instant;
+
+use clap::Args;
+use graspmc::assets::OBJECT_NAMES;
+use graspmc::evaluate::{BuiltinEvaluator, Demonstration, GraspEvaluator};
+use graspmc::learner::{
+    Bias, DEFAULT_ITERATIONS, LearnedGrasp, Learner, LearnerStats, RoughSketch, SketchOptions,
+};
+use graspmc::object::GraspObject;
+use graspmc::pose::Pose;
+
+use crate::error::{CliError, CliResult};
+use crate::learn::learner_error;
+use crate::method::{BiasArg, MethodArg, learner_options, make_demonstrations};
+use crate::parallel::{map_jobs, thread_count};
+use crate::scene::{GripperArgs, LoadedGripper, bundled_object, evaluator};
+use crate::seeds::derive_seed;
+
+/// The paper's sweep of `c`: 0.005 to 0.1 in steps of 0.005, then 0.11 to 0.2 in steps of 0.01.
+pub fn paper_c_values() -> Vec<f64> {
+    let fine = (1..=20).map(|k| k as f64 * 0.005);
+    let coarse = (11..=20).map(|k| k as f64 * 0.01);
+    fine.chain(coarse).collect()
+}
+
+/// Run the paper's experiment (Table 2, Fig. 2): demonstrations, the random-walk baseline and
+/// Kameleon with darting at three biases over a sweep of c, on the bundled objects
+#[derive(Args, Debug)]
+pub struct ExperimentArgs {
+    #[command(flatten)]
+    gripper: GripperArgs,
+    /// Bundled objects to study
+    #[arg(long, value_delimiter = ',', value_parser = OBJECT_NAMES, default_values_t = OBJECT_NAMES.map(String::from))]
+    objects: Vec<String>,
+    /// Biases of the rough sketch to study
+    #[arg(long, value_enum, value_delimiter = ',',
+          default_values_t = [BiasArg::Impartial, BiasArg::Weak, BiasArg::Strong])]
+    biases: Vec<BiasArg>,
+    /// Values of c [default: 0.005 to 0.1 in 0.005 steps, then 0.11 to 0.2 in 0.01 steps]
+    #[arg(long, value_delimiter = ',', value_name = "C,...")]
+    c_values: Option<Vec<f64>>,
+    /// Iterations after burn-in of every learner
+    #[arg(long, default_value_t = DEFAULT_ITERATIONS)]
+    iterations: usize,
+    /// Burn-in iterations of every learner
+    #[arg(long, default_value_t = 100)]
+    burn_in: usize,
+    /// Runs of the random-walk baseline per object, each with its own seed (0: none)
+    #[arg(long, default_value_t = 30)]
+    rw_runs: usize,
+    /// Demonstrations per object
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..))]
+    demo_count: u64,
+    /// The seed every other seed is derived from
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Threads running jobs in parallel [default: all cores]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    threads: Option<u64>,
+    /// The folder the table, runs, grasps and figures are written to
+    #[arg(long, value_name = "DIR", default_value = "results")]
+    out: PathBuf,
+}
+
+/// A learning method of the study: the baseline or Kameleon at one bias.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Arm {
+    /// Random-walk Metropolis–Hastings without darting.
+    RandomWalk,
+    /// Kameleon with darting and a sketch of this bias.
+    Kameleon(Bias),
+}
+
+impl Arm {
+    /// `random_walk`, or the bias's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Arm::RandomWalk => "random_walk",
+            Arm::Kameleon(bias) => bias.name(),
+        }
+    }
+}
+
+/// One object of the study with its evaluator and demonstrations.
+pub struct StudiedObject {
+    /// The bundled object's name.
+    pub name: &'static str,
+    /// The object.
+    pub object: Arc<GraspObject>,
+    /// Its built-in evaluator, shared by every job on it.
+    pub evaluator: Arc<BuiltinEvaluator>,
+    /// Its demonstrations.
+    pub demonstrations: Vec<Demonstration>,
+}
+
+/// One learner of the study and what it found.
+pub struct Run {
+    /// Index into [`Study::objects`].
+    pub object: usize,
+    /// The method.
+    pub arm: Arm,
+    /// `c` (NaN for the random walk, which has no kernel).
+    pub c: f64,
+    /// The chain's seed.
+    pub seed: u64,
+    /// What the learner did and found.
+    pub stats: LearnerStats,
+    /// The learned grasps.
+    pub grasps: Vec<LearnedGrasp>,
+    /// Wall time of the job: building the learner and running it (the sketch excluded).
+    pub seconds: f64,
+}
+
+/// Where the study's time went.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Timing {
+    /// Wall time of each phase: demonstrations, sketches, learners, writing the outputs.
+    pub wall: [f64; 4],
+    /// Summed job time of the first three phases (CPU-seconds of work, across threads).
+    pub work: [f64; 3],
+    /// Threads used.
+    pub threads: usize,
+}
+
+impl Timing {
+    /// The names of the phases, in the order of [`Timing::wall`].
+    pub const PHASES: [&str; 4] = ["demonstrations", "sketches", "learners", "outputs"];
+
+    /// The study's whole wall time.
+    pub fn total(&self) -> f64 {
+        self.wall.iter().sum()
+    }
+}
+
+/// Everything the study made.
+pub struct Study {
+    /// The objects, in the order asked for.
+    pub objects: Vec<StudiedObject>,
+    /// The values of `c` swept.
+    pub c_values: Vec<f64>,
+    /// The Kameleon biases studied.
+    pub biases: Vec<Bias>,
+    /// Every run: per object, the random-walk runs, then per bias the sweep of `c`.
+    pub runs: Vec<Run>,
+    /// Where the time went.
+    pub timing: Timing,
+}
+
+/// A learner to run.
+enum Job {
+    RandomWalk { object: usize, run: usize },
+    Kameleon { object: usize, sketch: usize, c: f64 },
+}
+
+fn object_index(name: &str) -> u64 {
+    OBJECT_NAMES
+        .iter()
+        .position(|n| *n == name)
+        .expect("clap accepts bundled names only") as u64
+}
+
+fn bias_index(bias: Bias) -> u64 {
+    Bias::ALL
+        .iter()
+        .position(|b| *b == bias)
+        .expect("every bias is in Bias::ALL") as u64
+}
+
+/// Runs `graspmc experiment`.
+pub fn run(args: &ExperimentArgs) -> CliResult<()> {
+    let c_values = args.c_values.clone().unwrap_or_else(paper_c_values);
+    if let Some(bad) = c_values.iter().find(|c| !(c.is_finite() && **c >= 0.0)) {
+        return Err(CliError::Usage(format!(
+            "--c-values: {bad} is not a finite c >= 0"
+        )));
+    }
+    let threads = thread_count(args.threads.map(|t| t as usize));
+    let gripper = args.gripper.load()?;
+    let mut names: Vec<&'static str> = Vec::new();
+    for name in &args.objects {
+        let name = OBJECT_NAMES[object_index(name) as usize];
+        if !names.contains(&name) {
+            names.push(name);
+        }
+    }
+    let mut biases: Vec<Bias> = Vec::new();
+    for bias in args.biases.iter().map(|b| b.bias()) {
+        if !biases.contains(&bias) {
+            biases.push(bias);
+        }
+    }
+    println!(
+        "experiment: {} object(s), random walk × {} and Kameleon × {} bias(es) × {} values of c, \
+         burn-in {} + {} iterations, on {threads} thread(s)",
+        names.len(),
+        args.rw_runs,
+        biases.len(),
+        c_values.len(),
+        args.burn_in,
+        args.iterations
+    );
+    let study = study(args, &gripper, &names, &biases, c_values, threads)?;
+    let started = Instant::now();
+    let table = table::Table::of(&study);
+    files::write_all(&args.out, &study)?;
+    figures::draw_all(&args.out, &study)?;
+    let mut study = study;
+    study.timing.wall[3] = started.elapsed().as_secs_f64();
+    table::write(&args.out, &study, &table)?;
+    print!("{}", table.markdown(&study));
+    println!("{}", table::timing_text(&study.timing));
+    println!(
+        "written to {}: table.md, table.csv, runs.csv, grasps.csv, demonstrations.csv, \
+         dispersion.png/.svg, grasps-<object>.png/.svg",
+        args.out.display()
+    );
+    Ok(())
+}
+
+/// Makes the demonstrations, the sketches and the runs.
+fn study(
+    args: &ExperimentArgs,
+    gripper: &LoadedGripper,
+    names: &[&'static str],
+    biases: &[Bias],
+    c_values: Vec<f64>,
+    threads: usize,
+) -> CliResult<Study> {
+    let mut timing = Timing {
+        threads,
+        ..Timing::default()
+    };
+    let seed = args.seed;
+
+    let started = Instant::now();
+    let bar = crate::progress::bar(names.len() as u64, "demonstrations");
+    let made = map_jobs(
+        names,
+        threads,
+        |&name| {
+            let job_started = Instant::now();
+            let object = bundled_object(name)?;
+            let evaluator = evaluator(gripper, &object)?;
+            let demonstrations = make_demonstrations(
+                evaluator.as_ref(),
+                &object.object,
+                name,
+                args.demo_count as usize,
+                derive_seed(seed, &[object_index(name), 0]),
+            )?;
+            let studied = StudiedObject {
+                name,
+                object: object.object,
+                evaluator,
+                demonstrations,
+            };
+            Ok::<_, CliError>((studied, job_started.elapsed().as_secs_f64()))
+        },
+        || bar.inc(1),
+    );
+    bar.finish_and_clear();
+    let (objects, seconds): (Vec<StudiedObject>, Vec<f64>) = made?.into_iter().unzip();
+    timing.wall[0] = started.elapsed().as_secs_f64();
+    timing.work[0] = seconds.iter().sum();
+
+    let started = Instant::now();
+    let sketch_jobs: Vec<(usize, Bias)> = (0..objects.len())
+        .flat_map(|object| biases.iter().map(move |&bias| (object, bias)))
+        .collect();
+    let bar = crate::progress::bar(sketch_jobs.len() as u64, "sketches");
+    let sketches = map_jobs(
+        &sketch_jobs,
+        threads,
+        |&(object, bias)| {
+            let studied = &objects[object];
+            let options = SketchOptions {
+                bias,
+                seed: derive_seed(seed, &[object_index(studied.name), 1, bias_index(bias)]),
+                ..SketchOptions::default()
+            };
+            RoughSketch::build(
+                Arc::clone(&studied.evaluator) as Arc<dyn GraspEvaluator>,
+                &poses(&studied.demonstrations),
+                &options,
+            )
+            .map_err(|e| learner_error(e, &format!("{} {} sketch", studied.name, bias.name())))
+        },
+        || bar.inc(1),
+    );
+    bar.finish_and_clear();
+    let sketches = sketches?;
+    timing.wall[1] = started.elapsed().as_secs_f64();
+    timing.work[1] = sketches.iter().map(|s| s.elapsed().as_secs_f64()).sum();
+
+    let started = Instant::now();
+    let mut jobs = Vec::new();
+    for object in 0..objects.len() {
+        jobs.extend((0..args.rw_runs).map(|run| Job::RandomWalk { object, run }));
+        for (sketch, _) in sketch_jobs.iter().enumerate().filter(|(_, (o, _))| *o == object) {
+            jobs.extend(c_values.iter().map(|&c| Job::Kameleon { object, sketch, c }));
+        }
+    }
+    let bar = crate::progress::bar(jobs.len() as u64, "learners");
+    let runs = map_jobs(
+        &jobs,
+        threads,
+        |job| {
+            let job_started = Instant::now();
+            let (object, arm, c, chain_seed, sketch) = match *job {
+                Job::RandomWalk { object, run } => {
+                    let key = [object_index(objects[object].name), 3, run as u64];
+                    (object, Arm::RandomWalk, f64::NAN, derive_seed(seed, &key), None)
+                }
+                Job::Kameleon { object, sketch, c } => {
+                    let bias = sketch_jobs[sketch].1;
+                    let key = [
+                        object_index(objects[object].name),
+                        2,
+                        bias_index(bias),
+                        c.to_bits(),
+                    ];
+                    let chain_seed = derive_seed(seed, &key);
+                    (
+                        object,
+                        Arm::Kameleon(bias),
+                        c,
+                        chain_seed,
+                        Some(sketches[sketch].clone()),
+                    )
+                }
+            };
+            let studied = &objects[object];
+            let (method, bias) = match arm {
+                Arm::RandomWalk => (MethodArg::RandomWalk, Bias::Impartial),
+                Arm::Kameleon(bias) => (MethodArg::Kameleon, bias),
+            };
+            let kernel_c = if c.is_nan() { 0.0 } else { c };
+            let options = learner_options(method, bias, kernel_c, args.burn_in, chain_seed, 0);
+            let context = format!("{} {} c = {c}", studied.name, arm.name());
+            let mut learner = Learner::new(
+                Arc::clone(&studied.evaluator) as Arc<dyn GraspEvaluator>,
+                &poses(&studied.demonstrations),
+                &options,
+                sketch,
+            )
+            .map_err(|e| learner_error(e, &context))?;
+            learner
+                .run(args.iterations, |_| ControlFlow::Continue(()))
+                .map_err(|e| learner_error(e, &context))?;
+            Ok::<_, CliError>(Run {
+                object,
+                arm,
+                c,
+                seed: chain_seed,
+                stats: learner.stats(),
+                grasps: learner.grasps().to_vec(),
+                seconds: job_started.elapsed().as_secs_f64(),
+            })
+        },
+        || bar.inc(1),
+    );
+    bar.finish_and_clear();
+    let runs = runs?;
+    timing.wall[2] = started.elapsed().as_secs_f64();
+    timing.work[2] = runs.iter().map(|r| r.seconds).sum();
+    Ok(Study {
+        objects,
+        c_values,
+        biases: biases.to_vec(),
+        runs,
+        timing,
+    })
+}
+
+/// The poses of `demonstrations`.
+fn poses(demonstrations: &[Demonstration]) -> Vec<Pose> {
+    demonstrations.iter().map(|d| d.pose).collect()
+}
