@@ -1,0 +1,438 @@
+//! The `graspmc` program, run as a user runs it: exit codes and messages of bad arguments and
+//! files, and the outputs of each command checked against the library.
+//!
+//! The tests that demonstrate, learn or run the experiment are slow in a debug build and run
+//! in release only (`cargo test --release --test cli -- --include-ignored`).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::Arc;
+
+use graspmc::assets::{object_mesh, parallel_jaw_gripper};
+use graspmc::evaluate::{BuiltinEvaluator, BuiltinOptions, GraspEvaluation, GraspEvaluator, GraspStatus};
+use graspmc::object::{GraspObject, ObjectOptions};
+use graspmc::pose::Pose;
+
+/// Runs `graspmc` with `args`.
+fn graspmc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_graspmc"))
+        .args(args)
+        .output()
+        .expect("the graspmc binary runs")
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+/// Runs `graspmc` with `args` and fails the test unless it succeeded.
+fn graspmc_ok(args: &[&str]) -> String {
+    let output = graspmc(args);
+    assert!(
+        output.status.success(),
+        "graspmc {args:?} failed: {}",
+        stderr(&output)
+    );
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+fn path_arg(path: &Path) -> &str {
+    path.to_str().expect("temporary paths are UTF-8")
+}
+
+/// The library's evaluator of the bundled gripper on the bundled object `name`.
+fn library_evaluator(name: &str) -> BuiltinEvaluator {
+    let object = GraspObject::from_mesh(object_mesh(name).unwrap(), &ObjectOptions::default()).unwrap();
+    BuiltinEvaluator::new(
+        Arc::new(parallel_jaw_gripper().unwrap()),
+        Arc::new(object),
+        BuiltinOptions::default(),
+    )
+    .unwrap()
+}
+
+/// The header and rows of a CSV that graspmc wrote (no quoted fields in these files).
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .expect("a header")
+        .split(',')
+        .map(String::from)
+        .collect::<Vec<_>>();
+    let rows = lines
+        .map(|line| line.split(',').map(String::from).collect::<Vec<_>>())
+        .collect::<Vec<_>>();
+    assert!(
+        rows.iter().all(|r| r.len() == header.len()),
+        "{}: ragged rows",
+        path.display()
+    );
+    (header, rows)
+}
+
+/// The pose in the first seven fields of a row.
+fn row_pose(row: &[String]) -> Pose {
+    let v: Vec<f64> = row[..7].iter().map(|f| f.parse().unwrap()).collect();
+    Pose::try_from_arrays([v[0], v[1], v[2]], [v[3], v[4], v[5], v[6]]).unwrap()
+}
+
+fn column(header: &[String], name: &str) -> usize {
+    header
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name} in {header:?}"))
+}
+
+/// The quality written for a pose the program held, against the library's evaluation of the
+/// pose read back: reading renormalises the quaternion, which may move its last bits and so ε's.
+fn assert_close(written: f64, evaluated: f64) {
+    assert!(
+        (written - evaluated).abs() <= 1e-9 * evaluated.abs(),
+        "written {written}, evaluated {evaluated}"
+    );
+}
+
+const POSE_HEADER: &str = "x,y,z,qw,qx,qy,qz";
+
+#[test]
+fn bad_arguments_exit_with_code_2_and_say_what_is_wrong() {
+    let cases: [(&[&str], &str); 5] = [
+        (&["frobnicate"], "frobnicate"),
+        (&["learn", "--iterations", "many"], "--iterations"),
+        (&["learn", "--object", "teapot"], "teapot"),
+        (&["evaluate"], "POSES"),
+        (&["experiment", "--c-values=0.05,nan"], "--c-values"),
+    ];
+    for (args, named) in cases {
+        let output = graspmc(args);
+        assert_eq!(
+            output.status.code(),
+            Some(2),
+            "graspmc {args:?}: {}",
+            stderr(&output)
+        );
+        assert!(
+            stderr(&output).contains(named),
+            "graspmc {args:?} should name {named}: {}",
+            stderr(&output)
+        );
+    }
+}
+
+#[test]
+fn a_learner_option_out_of_range_is_a_usage_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let demos = dir.path().join("demos.csv");
+    std::fs::write(&demos, format!("{POSE_HEADER}\n0,0,0.3,1,0,0,0\n")).unwrap();
+    let output = graspmc(&[
+        "learn",
+        "--demos",
+        path_arg(&demos),
+        "--c=-1",
+        "--object",
+        "plate",
+    ]);
+    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+    assert!(
+        stderr(&output).contains("translation_weight"),
+        "{}",
+        stderr(&output)
+    );
+}
+
+#[test]
+fn a_missing_mesh_file_exits_with_code_1_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("absent.obj");
+    for command in ["inspect object", "evaluate poses.csv", "demos"] {
+        let mut args: Vec<&str> = command.split(' ').collect();
+        args.extend(["--mesh", path_arg(&missing)]);
+        let poses = dir.path().join("poses.csv");
+        std::fs::write(&poses, format!("{POSE_HEADER}\n0,0,0.3,1,0,0,0\n")).unwrap();
+        if args[0] == "evaluate" {
+            args[1] = path_arg(&poses);
+        }
+        let output = graspmc(&args);
+        assert_eq!(
+            output.status.code(),
+            Some(1),
+            "graspmc {args:?}: {}",
+            stderr(&output)
+        );
+        assert!(
+            stderr(&output).contains(path_arg(&missing)),
+            "{}",
+            stderr(&output)
+        );
+    }
+}
+
+#[test]
+fn a_bad_pose_row_is_reported_by_file_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let poses = dir.path().join("poses.csv");
+    std::fs::write(
+        &poses,
+        format!("# grasps\n{POSE_HEADER}\n0,0,0.3,1,0,0,0\n0,0,0.3,0.5,0,0,0\n"),
+    )
+    .unwrap();
+    let output = graspmc(&["evaluate", path_arg(&poses), "--object", "plate"]);
+    assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
+    let message = stderr(&output);
+    assert!(
+        message.contains(&format!("{}: line 4:", poses.display())),
+        "{message}"
+    );
+    assert!(message.contains("unit quaternion"), "{message}");
+}
+
+#[test]
+fn evaluate_writes_the_verdicts_and_qualities_of_the_library() {
+    let dir = tempfile::tempdir().unwrap();
+    let poses_path = dir.path().join("poses.csv");
+    let out = dir.path().join("out").join("evaluated.csv");
+    // Over the plate's rim from above (jaws along y), at its centre, far away, and inside it.
+    let poses = [
+        "0.12,0,0.03,0,1,0,0",
+        "0.12,0,0.035,0,0.7071067811865476,0.7071067811865476,0",
+        "0,0,0.1,0,1,0,0",
+        "1,1,1,1,0,0,0",
+        "0,0,0.002,1,0,0,0",
+    ];
+    std::fs::write(
+        &poses_path,
+        format!(
+            "{POSE_HEADER},note\n{}\n",
+            poses.map(|p| format!("{p},x")).join("\n")
+        ),
+    )
+    .unwrap();
+    let summary = graspmc_ok(&[
+        "evaluate",
+        path_arg(&poses_path),
+        "--object",
+        "plate",
+        "--threads",
+        "2",
+        "-o",
+        path_arg(&out),
+    ]);
+    assert!(summary.contains("5 poses on plate"), "{summary}");
+    let (header, rows) = read_csv(&out);
+    assert_eq!(header[..7].join(","), POSE_HEADER);
+    assert_eq!(rows.len(), poses.len());
+    let evaluator = library_evaluator("plate");
+    let names = [
+        (GraspStatus::Valid, "valid"),
+        (GraspStatus::Collision, "collision"),
+        (GraspStatus::NoContact, "no_contact"),
+        (GraspStatus::NoForceClosure, "no_force_closure"),
+    ];
+    for row in &rows {
+        let pose = row_pose(row);
+        let expected: GraspEvaluation = evaluator.evaluate(&pose).unwrap();
+        let status = names.iter().find(|(s, _)| *s == expected.status).unwrap().1;
+        assert_eq!(row[column(&header, "status")], status);
+        assert_eq!(
+            row[column(&header, "quality")].parse::<f64>().unwrap(),
+            expected.quality
+        );
+        assert_eq!(
+            row[column(&header, "contacts")],
+            expected.contacts.len().to_string()
+        );
+    }
+}
+
+#[test]
+fn inspect_describes_the_bundled_gripper_and_objects() {
+    let gripper = graspmc_ok(&["inspect", "gripper"]);
+    for expected in [
+        "left_finger_joint: prismatic",
+        "mimics left_finger_joint",
+        "frame link `gripper_frame`",
+    ] {
+        assert!(gripper.contains(expected), "missing {expected:?} in:\n{gripper}");
+    }
+    let plate = graspmc_ok(&["inspect", "object", "--object", "plate"]);
+    let object = library_evaluator("plate").object().clone();
+    assert!(
+        plate.contains(&format!("{} triangles", object.mesh().triangles().len())),
+        "{plate}"
+    );
+    assert!(plate.contains("watertight: yes"), "{plate}");
+    assert!(plate.contains("warnings: none"), "{plate}");
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "demonstrates and learns: run in release")]
+fn demos_then_learn_write_outputs_that_agree_with_the_library() {
+    let dir = tempfile::tempdir().unwrap();
+    let demos = dir.path().join("demos.csv");
+    graspmc_ok(&[
+        "demos",
+        "--object",
+        "plate",
+        "--count",
+        "3",
+        "--seed",
+        "4",
+        "-o",
+        path_arg(&demos),
+    ]);
+    let evaluator = library_evaluator("plate");
+    let (header, rows) = read_csv(&demos);
+    assert_eq!(rows.len(), 3);
+    for row in &rows {
+        let evaluation = evaluator.evaluate(&row_pose(row)).unwrap();
+        assert_eq!(evaluation.status, GraspStatus::Valid);
+        assert_close(
+            row[column(&header, "quality")].parse().unwrap(),
+            evaluation.quality,
+        );
+    }
+
+    let csv = dir.path().join("grasps.csv");
+    let json = dir.path().join("grasps.json");
+    let learn = |csv: &Path, json: &Path| {
+        graspmc_ok(&[
+            "learn",
+            "--object",
+            "plate",
+            "--demos",
+            path_arg(&demos),
+            "--bias",
+            "weak",
+            "-c",
+            "0.05",
+            "--iterations",
+            "60",
+            "--burn-in",
+            "20",
+            "--seed",
+            "9",
+            "--csv",
+            path_arg(csv),
+            "--json",
+            path_arg(json),
+        ])
+    };
+    let summary = learn(&csv, &json);
+    assert!(summary.contains("distinct valid grasps"), "{summary}");
+    let (header, rows) = read_csv(&csv);
+    let document: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let stats = &document["stats"];
+    assert_eq!(stats["distinct_grasps"].as_u64().unwrap() as usize, rows.len());
+    assert_eq!(document["grasps"].as_array().unwrap().len(), rows.len());
+    assert_eq!(document["demonstrations"].as_array().unwrap().len(), 3);
+    assert_eq!(document["options"]["bias"], "weak");
+    assert!(!rows.is_empty(), "the chain starts at a valid demonstration");
+    let mut visits = 0;
+    for (row, grasp) in rows.iter().zip(document["grasps"].as_array().unwrap()) {
+        let pose = row_pose(row);
+        assert_eq!(grasp["pose"]["position"][0].as_f64().unwrap(), pose.position().x);
+        let evaluation = evaluator.evaluate(&pose).unwrap();
+        assert_eq!(evaluation.status, GraspStatus::Valid);
+        assert_close(
+            row[column(&header, "quality")].parse().unwrap(),
+            evaluation.quality,
+        );
+        visits += row[column(&header, "visits")].parse::<u64>().unwrap();
+    }
+    assert!(visits <= 60);
+    // The same seed gives the same grasps.
+    let (csv2, json2) = (dir.path().join("again.csv"), dir.path().join("again.json"));
+    learn(&csv2, &json2);
+    assert_eq!(std::fs::read(&csv).unwrap(), std::fs::read(&csv2).unwrap());
+}
+
+/// `runs.csv` of an experiment without the `seconds` column.
+fn runs_without_time(out: &Path) -> Vec<Vec<String>> {
+    let (header, rows) = read_csv(&out.join("runs.csv"));
+    let seconds = column(&header, "seconds");
+    rows.into_iter()
+        .map(|mut row| {
+            row.remove(seconds);
+            row
+        })
+        .collect()
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "runs a small experiment: run in release")]
+fn experiment_writes_every_output_and_does_not_depend_on_threads() {
+    let dir = tempfile::tempdir().unwrap();
+    let out: PathBuf = dir.path().join("results");
+    let small = [
+        "experiment",
+        "--objects",
+        "plate",
+        "--c-values",
+        "0.02,0.05",
+        "--iterations",
+        "50",
+        "--rw-runs",
+        "2",
+    ];
+    let printed = graspmc_ok(&[&small[..], &["--threads", "2", "--out", path_arg(&out)]].concat());
+    assert!(printed.contains("| random walk (seeds) |"), "{printed}");
+    for file in [
+        "table.md",
+        "table.csv",
+        "runs.csv",
+        "grasps.csv",
+        "demonstrations.csv",
+        "dispersion.png",
+        "dispersion.svg",
+        "grasps-plate.png",
+        "grasps-plate.svg",
+    ] {
+        let length = std::fs::metadata(out.join(file)).map(|m| m.len()).unwrap_or(0);
+        assert!(length > 0, "{file} missing or empty");
+    }
+    let png = std::fs::read(out.join("dispersion.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    assert!(
+        std::fs::read_to_string(out.join("dispersion.svg"))
+            .unwrap()
+            .contains("<svg")
+    );
+
+    let (header, runs) = read_csv(&out.join("runs.csv"));
+    assert_eq!(
+        runs.len(),
+        2 + 3 * 2,
+        "two random walks and three biases × two values of c"
+    );
+    let (table_header, table) = read_csv(&out.join("table.csv"));
+    assert_eq!(table.len(), 4);
+    // The table's means are those of runs.csv.
+    for cell in &table {
+        let method = &cell[column(&table_header, "method")];
+        let grasps: Vec<f64> = runs
+            .iter()
+            .filter(|r| &r[column(&header, "method")] == method)
+            .map(|r| r[column(&header, "grasps")].parse().unwrap())
+            .collect();
+        let mean = grasps.iter().sum::<f64>() / grasps.len() as f64;
+        let written: f64 = cell[column(&table_header, "mean_grasps")].parse().unwrap();
+        assert!((written - mean).abs() < 1e-9, "{method}: {written} vs {mean}");
+    }
+    // grasps.csv holds every run's grasps.
+    let (grasp_header, grasps) = read_csv(&out.join("grasps.csv"));
+    let total: usize = runs
+        .iter()
+        .map(|r| r[column(&header, "grasps")].parse::<usize>().unwrap())
+        .sum();
+    assert_eq!(grasps.len(), total);
+    assert_eq!(grasp_header[..7].join(","), POSE_HEADER);
+    let (_, demonstrations) = read_csv(&out.join("demonstrations.csv"));
+    assert_eq!(demonstrations.len(), 5);
+
+    // One thread gives the same runs.
+    let single = dir.path().join("single");
+    graspmc_ok(&[&small[..], &["--threads", "1", "--out", path_arg(&single)]].concat());
+    assert_eq!(runs_without_time(&out), runs_without_time(&single));
+}
