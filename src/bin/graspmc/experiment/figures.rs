@@ -237,7 +237,7 @@ impl Figure for GraspPositions<'_> {
             let outline = vertices
                 .iter()
                 .step_by(stride)
-                .map(|v| centimetres(v))
+                .map(&centimetres)
                 .map(|p| Circle::new((p[0], p[second]), 1, RGBColor(200, 200, 200).filled()));
             chart.draw_series(outline).map_err(text)?;
             let mut arms: Vec<Arm> = Vec::new();
