@@ -2,6 +2,8 @@
 #
 #   cmake -S examples-c -B build-examples -DCMAKE_PREFIX_PATH=/where/graspmc/is/installed
 #   cmake --build build-examples && ./build-examples/map_grasp && ./build-examples/learn_grasps
+#
+# dart_evaluator is built only when DART is found (GRASPMC_REQUIRE_DART=ON to insist).
 cmake_minimum_required(VERSION 3.22)
 project(graspmc_examples LANGUAGES C CXX)
 
@@ -30,3 +32,24 @@ add_executable(evaluate_grasp evaluate_grasp.cpp)
 set_target_properties(evaluate_grasp PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
 target_compile_options(evaluate_grasp PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(evaluate_grasp PRIVATE GraspMC::graspmc)
+
+# C++17: a contact-callback evaluator on DART (graspmc.hpp; DART's URDF loader and its FCL
+# collision detection close the gripper onto the object), compared with the built-in evaluator
+# and run under the learner. Built when DART 6.12+ with its URDF component is found (Debian:
+# libdart-dev libdart-utils-urdf-dev); -DGRASPMC_REQUIRE_DART=ON makes it an error otherwise.
+option(GRASPMC_REQUIRE_DART "Fail when DART (with utils-urdf) is missing, instead of skipping dart_evaluator" OFF)
+if(GRASPMC_REQUIRE_DART)
+  find_package(DART 6.12 CONFIG REQUIRED COMPONENTS utils-urdf)
+else()
+  find_package(DART 6.12 CONFIG QUIET COMPONENTS utils-urdf)
+endif()
+if(DART_FOUND)
+  add_executable(dart_evaluator dart_evaluator.cpp)
+  set_target_properties(dart_evaluator PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+  target_compile_options(dart_evaluator PRIVATE -Wall -Wextra -Wpedantic)
+  # Where the program finds its default gripper and object (examples-c/data).
+  target_compile_definitions(dart_evaluator PRIVATE GRASPMC_EXAMPLE_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  target_link_libraries(dart_evaluator PRIVATE GraspMC::graspmc dart dart-utils-urdf)
+else()
+  message(STATUS "DART not found: dart_evaluator is not built (apt-get install libdart-dev libdart-utils-urdf-dev)")
+endif()
