@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every test of graspmc: formatting and lints, the Rust tests (with the header drift
 # check), the C/C++ tests under ctest with AddressSanitizer and again under valgrind, and a
-# consumer project built against the installed package with find_package and pkg-config.
+# consumer project built against the installed package with find_package and pkg-config
+# (examples-c, the DART evaluator included).
 #
 # On a fresh Debian machine with only the Rust toolchain it first installs what is missing
 # (apt-get as root, or through sudo).
@@ -24,6 +25,13 @@ if command -v dpkg-query >/dev/null; then
   dpkg-query -W -f='${Status}' libclang-dev 2>/dev/null | grep -q 'ok installed' || missing+=(libclang-dev)
 else
   ldconfig -p 2>/dev/null | grep -q 'libclang-[0-9.]*\.so' || missing+=(libclang-dev)
+fi
+# The DART example (examples-c/dart_evaluator.cpp): DART with FCL, and DART's URDF loader. They
+# pull in Boost, Assimp, FCL, Bullet and Open MPI: about 160 packages, 65 MB, 80 s.
+if command -v dpkg-query >/dev/null; then
+  for package in libdart-dev libdart-utils-urdf-dev; do
+    dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q 'ok installed' || missing+=("$package")
+  done
 fi
 if ((${#missing[@]})); then
   echo "installing: ${missing[*]}"
@@ -74,7 +82,8 @@ trap 'rm -rf "$prefix"' EXIT
 cmake --install build/valgrind --prefix "$prefix/usr" >/dev/null
 test -L "$prefix/usr/lib/libgraspmc.so" && test -L "$prefix/usr/lib/libgraspmc.so.0.1"
 test -f "$prefix/usr/include/graspmc.h" && test -f "$prefix/usr/include/graspmc.hpp"
-cmake -S examples-c -B "$prefix/examples" -DCMAKE_PREFIX_PATH="$prefix/usr" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake -S examples-c -B "$prefix/examples" -DCMAKE_PREFIX_PATH="$prefix/usr" -DCMAKE_BUILD_TYPE=Release \
+  -DGRASPMC_REQUIRE_DART=ON >/dev/null
 cmake --build "$prefix/examples" -j"$jobs"
 # check_lines EXPECTED PROGRAM...: runs PROGRAM, shows its output, fails unless every line of
 # EXPECTED is one of its lines.
@@ -101,6 +110,14 @@ echo "$learned"
 grep -qxF "plate: 5 demonstrations" <<<"$learned" && grep -qE "^[1-9][0-9]* distinct grasps in 300 iterations" <<<"$learned" \
   || { echo "error: learn_grasps did not learn grasps of the plate" >&2; exit 1; }
 "$prefix/examples/quality_callback"
+# The contact-callback evaluator on DART: it fails by itself unless the two evaluators agree on
+# 90% of its seeded poses and the built-in evaluator calls 80% of the grasps learned on DART valid.
+dart_run=$("$prefix/examples/dart_evaluator" 300)
+echo "$dart_run"
+grep -qxF "5 demonstrations (built-in evaluator)" <<<"$dart_run" \
+  && grep -qE "^agreement over 300 seeded poses: " <<<"$dart_run" \
+  && grep -qE "^learned grasps the built-in evaluator also calls valid: [1-9][0-9]* of " <<<"$dart_run" \
+  || { echo "error: dart_evaluator did not compare the evaluators and learn grasps on DART" >&2; exit 1; }
 export PKG_CONFIG_PATH="$prefix/usr/lib/pkgconfig"
 # shellcheck disable=SC2046 # word splitting of the pkg-config flags is intended
 cc -std=c11 -Wall -Wextra -Werror examples-c/map_grasp.c -o "$prefix/map_grasp_pc" $(pkg-config --cflags --libs graspmc)
