@@ -85,6 +85,8 @@
 
 namespace {
 
+constexpr double pi = 3.14159265358979323846;
+
 // The grasp spec of the box gripper (examples-c/data/box_gripper.urdf), given to graspmc and to
 // the DART evaluator alike: the TCP link is the gripper frame, approach +z, and each prismatic
 // jaw is a finger of its own, 5 cm (open) to 0 (closed). The URDF's `mimic` of the right jaw is
@@ -357,7 +359,7 @@ class DartContactEvaluator {
     const Eigen::Vector2d principal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(covariance).eigenvectors().col(1);
     std::vector<std::size_t> chosen;
     for (std::size_t k = 0; k < count; k++) {
-      const double angle = 2.0 * M_PI * (static_cast<double>(k) + 0.5) / static_cast<double>(count);
+      const double angle = 2.0 * pi * (static_cast<double>(k) + 0.5) / static_cast<double>(count);
       const Eigen::Vector2d direction = Eigen::Rotation2Dd(angle) * principal;
       std::size_t farthest = 0;
       for (std::size_t i = 1; i < planar.size(); i++) {
