@@ -3,6 +3,7 @@
 #
 #   source scripts/system-packages.sh
 #   need_command cmake cmake      # the package that gives a command, when the command is missing
+#   need_package libdart-dev      # Debian packages, when not installed
 #   need_libclang                 # libclang-dev, for the qhull crate's bindgen
 #   install_missing               # installs what the need_* calls found missing
 #
@@ -13,6 +14,16 @@ missing_packages=()
 # need_command COMMAND PACKAGE: PACKAGE is needed when COMMAND is not on the PATH.
 need_command() {
   command -v "$1" >/dev/null || missing_packages+=("$2")
+}
+
+# need_package PACKAGE...: each Debian package not installed is needed (checked with dpkg-query;
+# on a system without dpkg they are left to the build to find).
+need_package() {
+  command -v dpkg-query >/dev/null || return 0
+  local package
+  for package in "$@"; do
+    dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q 'ok installed' || missing_packages+=("$package")
+  done
 }
 
 # need_libclang: bindgen (used by the qhull crate) needs libclang.
