@@ -20,10 +20,11 @@ use clap::Args;
 use graspmc::assets::OBJECT_NAMES;
 use graspmc::evaluate::{BuiltinEvaluator, Demonstration, GraspEvaluator};
 use graspmc::learner::{
-    Bias, DEFAULT_ITERATIONS, LearnedGrasp, Learner, LearnerStats, RoughSketch, SketchOptions,
+    Bias, DEFAULT_ITERATIONS, LearnedGrasp, Learner, LearnerOptions, LearnerStats, RoughSketch, SketchOptions,
 };
 use graspmc::object::GraspObject;
 use graspmc::pose::Pose;
+use graspmc::sampler::DEFAULT_DART_RADIUS;
 
 use crate::error::{CliError, CliResult};
 use crate::learn::learner_error;
@@ -61,6 +62,10 @@ pub struct ExperimentArgs {
     /// Burn-in iterations of every learner
     #[arg(long, default_value_t = 100)]
     burn_in: usize,
+    /// ω, the dart regions' radius in standard deviations, for the Kameleon learners (the
+    /// paper's 0.7)
+    #[arg(long, default_value_t = DEFAULT_DART_RADIUS)]
+    dart_radius: f64,
     /// Runs of the random-walk baseline per object, each with its own seed (0: none)
     #[arg(long, default_value_t = 30)]
     rw_runs: usize,
@@ -351,7 +356,10 @@ fn study(
                 Arm::Kameleon(bias) => (MethodArg::Kameleon, bias),
             };
             let kernel_c = if c.is_nan() { 0.0 } else { c };
-            let options = learner_options(method, bias, kernel_c, args.burn_in, chain_seed, 0);
+            let options = LearnerOptions {
+                dart_radius: args.dart_radius,
+                ..learner_options(method, bias, kernel_c, args.burn_in, chain_seed, 0)
+            };
             let context = format!("{} {} c = {c}", studied.name, arm.name());
             let mut learner = Learner::new(
                 Arc::clone(&studied.evaluator) as Arc<dyn GraspEvaluator>,

@@ -49,6 +49,9 @@ pub struct LearnArgs {
     /// Burn-in iterations
     #[arg(long, default_value_t = 100)]
     burn_in: usize,
+    /// ω, the dart regions' radius in standard deviations (the paper's 0.7)
+    #[arg(long, default_value_t = graspmc::sampler::DEFAULT_DART_RADIUS)]
+    dart_radius: f64,
     /// Seed of everything random (demonstrations made here, the sketch, the chain)
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -88,14 +91,17 @@ pub fn run(args: &LearnArgs) -> CliResult<()> {
             made?.iter().map(|d| d.pose).collect()
         }
     };
-    let options = learner_options(
-        args.method,
-        args.bias.bias(),
-        args.c,
-        args.burn_in,
-        derive_seed(args.seed, &[2]),
-        derive_seed(args.seed, &[1]),
-    );
+    let options = graspmc::learner::LearnerOptions {
+        dart_radius: args.dart_radius,
+        ..learner_options(
+            args.method,
+            args.bias.bias(),
+            args.c,
+            args.burn_in,
+            derive_seed(args.seed, &[2]),
+            derive_seed(args.seed, &[1]),
+        )
+    };
     let spinner = crate::progress::spinner("drawing the rough sketch");
     let learner = Learner::new(
         Arc::clone(&evaluator) as Arc<dyn GraspEvaluator>,
