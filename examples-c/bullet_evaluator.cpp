@@ -1,0 +1,155 @@
+// Grasps evaluated two ways: by graspmc's built-in evaluator (parry) and by a Bullet contact
+// evaluator plugged in through gmc_evaluator_new_contact_callback (bullet_contacts.hpp).
+//
+//   bullet_evaluator GRIPPER.urdf OBJECT.obj|stl FRAME_LINK JOINT:OPEN:CLOSED [JOINT:OPEN:CLOSED ...]
+//   bullet_evaluator                       (the box gripper and bottle of the examples)
+//
+// Each JOINT:OPEN:CLOSED is a finger: a prismatic joint and its values open and closed. The
+// same spec goes to both evaluators. Prints, for a few grasps of the box gripper on the bottle
+// (or, for another gripper and object, grasps from the object's top and sides), the status and
+// quality ε each evaluator gives.
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bullet_contacts.hpp"
+
+namespace {
+
+const char *status_name(uint32_t status) {
+  switch (status) {
+    case GMC_GRASP_VALID: return "valid";
+    case GMC_GRASP_COLLISION: return "collision";
+    case GMC_GRASP_NO_CONTACT: return "no contact";
+    case GMC_GRASP_NO_FORCE_CLOSURE: return "no force closure";
+    default: return "unknown";
+  }
+}
+
+// The grasp whose gripper frame sits at `position` with its approach axis (+z) along
+// `approach` and its closing axis (+y) along `closing` (both unit, orthogonal; object frame).
+gmc_pose grasp_at(const btVector3 &position, const btVector3 &approach, const btVector3 &closing) {
+  const btVector3 x = closing.cross(approach);
+  const double matrix[16] = {x.x(), closing.x(), approach.x(), position.x(),  //
+                             x.y(), closing.y(), approach.y(), position.y(),  //
+                             x.z(), closing.z(), approach.z(), position.z(),  //
+                             0,     0,           0,            1};
+  gmc_pose pose;
+  gmc_bullet::check("gmc_pose_from_matrix", gmc_pose_from_matrix(matrix, &pose));
+  return pose;
+}
+
+struct Example {
+  const char *what;
+  gmc_pose grasp;
+};
+
+int run(int argc, char **argv) {
+  std::string urdf = GMC_EXAMPLE_GRIPPER, mesh_path = GMC_EXAMPLE_DATA "/bottle.obj";
+  gmc_bullet::GripperSpec spec;
+  spec.frame_link = "tcp";
+  spec.fingers = {{"left_joint", 0.05, 0.0}, {"right_joint", 0.05, 0.0}};
+  if (argc >= 5) {
+    urdf = argv[1];
+    mesh_path = argv[2];
+    spec.frame_link = argv[3];
+    spec.fingers.clear();
+    for (int i = 4; i < argc; ++i) {
+      const std::string finger = argv[i];
+      const size_t first = finger.find(':'), second = finger.rfind(':');
+      if (first == std::string::npos || first == second) throw std::runtime_error("expected JOINT:OPEN:CLOSED, got " + finger);
+      spec.fingers.push_back({finger.substr(0, first), std::stod(finger.substr(first + 1, second - first - 1)),
+                              std::stod(finger.substr(second + 1))});
+    }
+  } else if (argc != 1) {
+    std::fprintf(stderr, "usage: bullet_evaluator [GRIPPER.urdf OBJECT.obj FRAME_LINK JOINT:OPEN:CLOSED...]\n");
+    return 2;
+  }
+
+  // The gripper and object as graspmc loads them; the object's centre of mass and ρ are the
+  // torque reference and scale of the quality, for both evaluators.
+  std::unique_ptr<const gmc_gripper, void (*)(const gmc_gripper *)> gripper(
+      gmc_bullet::load_graspmc_gripper(urdf, spec), gmc_gripper_free);
+  const gmc_object *object_handle = nullptr;
+  gmc_bullet::check("gmc_object_load_mesh", gmc_object_load_mesh(mesh_path.c_str(), nullptr, &object_handle));
+  std::unique_ptr<const gmc_object, void (*)(const gmc_object *)> object(object_handle, gmc_object_free);
+  gmc_object_info info;
+  gmc_bullet::check("gmc_object_properties", gmc_object_properties(object.get(), &info));
+
+  const gmc_evaluator *builtin = nullptr;
+  gmc_bullet::check("gmc_evaluator_new_builtin", gmc_evaluator_new_builtin(gripper.get(), object.get(), nullptr, &builtin));
+  std::unique_ptr<const gmc_evaluator, void (*)(const gmc_evaluator *)> builtin_owner(builtin, gmc_evaluator_free);
+
+  // The Bullet evaluator: the same mesh file, the gripper's boxes from its URDF. graspmc owns
+  // it once the callback evaluator exists (destroy deletes it).
+  auto bullet = std::make_unique<gmc_bullet::ContactEvaluator>(
+      gmc_bullet::load_mesh(mesh_path), gmc_bullet::BoxGripper(urdf, spec, gripper.get()));
+  gmc_gws_params params;
+  gmc_bullet::check("gmc_gws_params_default", gmc_gws_params_default(&params));
+  std::copy(info.center_of_mass, info.center_of_mass + 3, params.torque_reference);
+  params.torque_scale = info.torque_scale;
+  const gmc_contact_callback callback = gmc_bullet::ContactEvaluator::owning_callback(std::move(bullet));
+  const gmc_evaluator *bullet_evaluator = nullptr;
+  const gmc_status created = gmc_evaluator_new_contact_callback(&callback, &params, &bullet_evaluator);
+  if (created != GMC_STATUS_OK) {
+    callback.destroy(callback.user_data);  // not called by graspmc when creation fails
+    gmc_bullet::check("gmc_evaluator_new_contact_callback", created);
+  }
+  std::unique_ptr<const gmc_evaluator, void (*)(const gmc_evaluator *)> bullet_owner(bullet_evaluator, gmc_evaluator_free);
+
+  // Grasps around the object's bounding box: from the side at mid height, closing
+  // horizontally; from the top; one too deep (the palm in the object); one beside it.
+  const btVector3 low(info.bounds_min[0], info.bounds_min[1], info.bounds_min[2]);
+  const btVector3 high(info.bounds_max[0], info.bounds_max[1], info.bounds_max[2]);
+  const btVector3 centre = 0.5 * (low + high);
+  const double half_x = 0.5 * (high.x() - low.x());
+  const std::vector<Example> examples = {
+      {"side, body centre", grasp_at(btVector3(centre.x() + half_x - 0.02, centre.y(), low.z() + 0.4 * (high.z() - low.z())),
+                                     btVector3(-1, 0, 0), btVector3(0, 1, 0))},
+      {"side, closing vertically",
+       grasp_at(btVector3(centre.x() + half_x - 0.01, centre.y(), low.z() + 0.4 * (high.z() - low.z())),
+                btVector3(-1, 0, 0), btVector3(0, 0, 1))},
+      {"top, around the neck", grasp_at(btVector3(centre.x(), centre.y(), high.z() - 0.015), btVector3(0, 0, -1),
+                                        btVector3(1, 0, 0))},
+      {"side, palm inside", grasp_at(btVector3(centre.x() - 0.02, centre.y(), centre.z()), btVector3(-1, 0, 0),
+                                     btVector3(0, 1, 0))},
+      {"beside the object", grasp_at(btVector3(centre.x() + half_x + 0.2, centre.y(), centre.z()), btVector3(-1, 0, 0),
+                                     btVector3(0, 1, 0))},
+  };
+
+  std::printf("graspmc %s, Bullet %d (%s precision); object %s: %zu triangles, centre of mass %.4f %.4f %.4f\n",
+              gmc_version(), btGetVersion(), sizeof(btScalar) == 8 ? "double" : "single", mesh_path.c_str(),
+              info.triangle_count, info.center_of_mass[0], info.center_of_mass[1], info.center_of_mass[2]);
+  for (const Example &example : examples) {
+    std::printf("%s: position %.4f %.4f %.4f\n", example.what, example.grasp.position[0], example.grasp.position[1],
+                example.grasp.position[2]);
+    for (const auto &[name, evaluator] : {std::make_pair("  built-in", builtin), std::make_pair("  Bullet  ", bullet_evaluator)}) {
+      gmc_grasp_result result;
+      gmc_contact contacts[64];
+      gmc_bullet::check("gmc_evaluator_evaluate",
+                        gmc_evaluator_evaluate(evaluator, &example.grasp, &result, contacts, 64, nullptr, 0));
+      std::printf("%s %-16s epsilon %.6f, %zu contacts\n", name, status_name(result.status), result.quality,
+                  result.contact_count);
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+  if (gmc_abi_version() != GMC_ABI_VERSION) {
+    std::fprintf(stderr, "bullet_evaluator: built for ABI %d, the loaded graspmc %s has ABI %u\n", GMC_ABI_VERSION,
+                 gmc_version(), gmc_abi_version());
+    return 1;
+  }
+  try {
+    return run(argc, argv);
+  } catch (const std::exception &error) {
+    std::fprintf(stderr, "bullet_evaluator: %s\n", error.what());
+    return 1;
+  }
+}
