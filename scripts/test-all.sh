@@ -4,7 +4,7 @@
 # consumer project built against the installed package with find_package and pkg-config.
 #
 # On a fresh Debian machine with only the Rust toolchain it first installs what is missing
-# (apt-get as root, or through sudo).
+# (apt-get as root, or through sudo), Bullet and urdfdom for the Bullet example included.
 set -euo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -25,6 +25,12 @@ if command -v dpkg-query >/dev/null; then
 else
   ldconfig -p 2>/dev/null | grep -q 'libclang-[0-9.]*\.so' || missing+=(libclang-dev)
 fi
+# The Bullet contact evaluator example: Bullet (bullet-float64.pc) and urdfdom.
+for package in libbullet-dev liburdfdom-dev; do
+  if command -v dpkg-query >/dev/null; then
+    dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q 'ok installed' || missing+=("$package")
+  fi
+done
 if ((${#missing[@]})); then
   echo "installing: ${missing[*]}"
   if [[ $(id -u) -eq 0 ]]; then sudo=(); elif command -v sudo >/dev/null; then sudo=(sudo); else
@@ -72,7 +78,8 @@ prefix=$(mktemp -d)
 trap 'rm -rf "$prefix"' EXIT
 cmake --install build/valgrind --prefix "$prefix/usr" >/dev/null
 test -L "$prefix/usr/lib/libgraspmc.so" && test -L "$prefix/usr/lib/libgraspmc.so.0.1"
-cmake -S examples-c -B "$prefix/examples" -DCMAKE_PREFIX_PATH="$prefix/usr" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake -S examples-c -B "$prefix/examples" -DCMAKE_PREFIX_PATH="$prefix/usr" -DCMAKE_BUILD_TYPE=Release \
+  -DGRASPMC_REQUIRE_BULLET=ON >/dev/null
 cmake --build "$prefix/examples" -j"$jobs"
 expected="grasp in world: position 0.500000 0.000000 0.900000 orientation (w x y z) 0.000000 0.707107 0.707107 0.000000"
 check_output() {
@@ -90,5 +97,9 @@ LD_LIBRARY_PATH="$prefix/usr/lib" check_output "$prefix/map_grasp_pc"
 cc -std=c11 -static-libgcc examples-c/map_grasp.c -o "$prefix/map_grasp_static" \
   $(pkg-config --cflags graspmc) "$prefix/usr/lib/libgraspmc.a" $(pkg-config --libs-only-l --static graspmc | sed 's/-lgraspmc//')
 check_output "$prefix/map_grasp_static"
+
+step "Bullet contact evaluator: example, and agreement with the built-in evaluator on 1000 poses"
+"$prefix/examples/bullet_evaluator"
+"$prefix/examples/bullet_agreement"
 
 step "done: every step passed in $((SECONDS - started)) s"
