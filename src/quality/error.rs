@@ -61,7 +61,9 @@ pub enum GwsError {
         /// The number of wrenches the input would generate (saturated at `usize::MAX`).
         count: usize,
     },
-    /// Qhull failed (for example a precision error): its error code and message. Only the
+    /// Qhull failed (for example a precision error, or it built a hull wider than the accepted
+    /// tolerance, see the module `quality::hull`): its error code and the first line of its
+    /// message. Only the
     /// [`GwsMethod::Hull`](super::GwsMethod::Hull) computation, or a fallback to it, runs Qhull.
     Hull(String),
 }

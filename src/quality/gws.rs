@@ -109,7 +109,7 @@ pub fn evaluate(contacts: &[Contact], params: &GwsParams) -> Result<GwsResult, G
             None => {}
         }
     }
-    let hull = qhull_hull(&wrenches)?;
+    let hull = qhull_hull(&wrenches, scale)?;
     let force_closure = hull.min_signed_distance > BOUNDARY_TOLERANCE * scale;
     Ok(GwsResult {
         epsilon: if force_closure {
