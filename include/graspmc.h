@@ -95,6 +95,31 @@
 #define GMC_JOINT_CONTINUOUS 3
 
 /**
+ * A box (`gmc_collision_shape.kind`).
+ */
+#define GMC_SHAPE_BOX 0
+
+/**
+ * A cylinder along the shape frame's z axis.
+ */
+#define GMC_SHAPE_CYLINDER 1
+
+/**
+ * A capsule along the shape frame's z axis.
+ */
+#define GMC_SHAPE_CAPSULE 2
+
+/**
+ * A sphere.
+ */
+#define GMC_SHAPE_SPHERE 3
+
+/**
+ * A triangle mesh (`gmc_gripper_collision_mesh` copies it).
+ */
+#define GMC_SHAPE_MESH 4
+
+/**
  * The fast exact computation (default): a force-closure pre-test, then an expanding polytope
  * from the origin; reports no volume or facet count.
  */
@@ -692,6 +717,55 @@ typedef struct gmc_joint_info {
 } gmc_joint_info;
 
 /**
+ * The frame and axis of a joint, as `gmc_gripper_joint_frame` reports them.
+ */
+typedef struct gmc_joint_frame {
+  /**
+   * The joint frame in its parent link's frame: the URDF `<origin>`, which is also the
+   * child link's frame at joint value 0. At value `v` the child frame is
+   * `origin ∘ Trans(v·axis)` for a prismatic joint, `origin ∘ Rot(axis, v)` for a revolute
+   * or continuous one.
+   */
+  struct gmc_pose origin;
+  /**
+   * The unit axis in the joint frame (URDF `<axis>`, normalised; +x when the URDF gives
+   * none, and meaningless for a fixed joint).
+   */
+  double axis[3];
+} gmc_joint_frame;
+
+/**
+ * A collision shape of a link, as `gmc_gripper_link_collisions` reports it (metres).
+ */
+typedef struct gmc_collision_shape {
+  /**
+   * `GMC_SHAPE_BOX`, `GMC_SHAPE_CYLINDER`, `GMC_SHAPE_CAPSULE`, `GMC_SHAPE_SPHERE` or
+   * `GMC_SHAPE_MESH`.
+   */
+  uint32_t kind;
+  /**
+   * Box: the full side lengths along the shape frame's x, y, z. Cylinder: radius, full
+   * length, 0. Capsule: radius, length of the cylindrical part (without the caps), 0.
+   * Sphere: radius, 0, 0. Mesh: 0, 0, 0 (the URDF scale is already in its vertices).
+   */
+  double dimensions[3];
+  /**
+   * The shape frame in the link frame (the URDF collision `<origin>`): boxes, cylinders,
+   * capsules and spheres are centred on it, cylinders and capsules run along its z axis;
+   * mesh vertices are in it.
+   */
+  struct gmc_pose origin;
+  /**
+   * A mesh's vertex count (after welding); 0 for the other kinds.
+   */
+  size_t mesh_vertex_count;
+  /**
+   * A mesh's triangle count; 0 for the other kinds.
+   */
+  size_t mesh_triangle_count;
+} gmc_collision_shape;
+
+/**
  * The quality of a contact set.
  */
 typedef struct gmc_gws_result {
@@ -1180,6 +1254,66 @@ gmc_status gmc_gripper_joint(const struct gmc_gripper *gripper,
                              struct gmc_joint_info *out);
 
 /**
+ * Writes the origin and axis of joint `index` into `*out` (joints are numbered as in
+ * `gmc_gripper_joint`, whose `parent_link` and `child_link` name the links it joins). With
+ * them and the collision shapes of `gmc_gripper_link_collisions`, a contact callback places
+ * every link without reading the URDF itself. `*out` is written only on success;
+ * `GMC_STATUS_INVALID_ARGUMENT` for an index out of range.
+ *
+ * # Safety
+ * `gripper` is NULL or a live handle; `out` NULL or valid for one `gmc_joint_frame`.
+ */
+GMC_MUST_USE
+gmc_status gmc_gripper_joint_frame(const struct gmc_gripper *gripper,
+                                   size_t index,
+                                   struct gmc_joint_frame *out);
+
+/**
+ * Copies the collision shapes of link `link` (in URDF order) into `shapes`, which has room
+ * for `capacity` of them, and their number into `*out_count` in any case. When they do not
+ * fit nothing is copied and the result is `GMC_STATUS_BUFFER_TOO_SMALL`, so a call with NULL
+ * and a capacity of 0 learns the count (and returns `GMC_STATUS_OK` only for a link without
+ * shapes). A link without collision geometry (a TCP frame) has
+ * none. `GMC_STATUS_INVALID_ARGUMENT` for a link index out of range.
+ *
+ * # Safety
+ * `gripper` is NULL or a live handle; `shapes` NULL (with capacity 0) or valid for
+ * `capacity` `gmc_collision_shape`s; `out_count` NULL or valid for one `size_t`.
+ */
+GMC_MUST_USE
+gmc_status gmc_gripper_link_collisions(const struct gmc_gripper *gripper,
+                                       size_t link,
+                                       struct gmc_collision_shape *shapes,
+                                       size_t capacity,
+                                       size_t *out_count);
+
+/**
+ * Copies the triangle mesh of collision shape `shape` of link `link` (a `GMC_SHAPE_MESH`) in
+ * the shape frame, metres, URDF scale applied: x y z of each vertex into `vertices` (room for
+ * `vertex_capacity` vertices, `3 × vertex_capacity` doubles) and three vertex indices per
+ * triangle into `indices` (room for `triangle_capacity` triangles), the counts into
+ * `*out_vertex_count` and `*out_triangle_count` in any case, as `gmc_object_mesh` does; when
+ * either array is too small nothing is copied and the result is
+ * `GMC_STATUS_BUFFER_TOO_SMALL`. `GMC_STATUS_INVALID_ARGUMENT` for an index out of range or a
+ * shape that is not a mesh.
+ *
+ * # Safety
+ * `gripper` is NULL or a live handle; `vertices` NULL (with capacity 0) or valid for
+ * `3 × vertex_capacity` doubles; `indices` NULL (with capacity 0) or valid for
+ * `3 × triangle_capacity` values; the counts NULL or valid for one `size_t` each.
+ */
+GMC_MUST_USE
+gmc_status gmc_gripper_collision_mesh(const struct gmc_gripper *gripper,
+                                      size_t link,
+                                      size_t shape,
+                                      double *vertices,
+                                      size_t vertex_capacity,
+                                      uint32_t *indices,
+                                      size_t triangle_capacity,
+                                      size_t *out_vertex_count,
+                                      size_t *out_triangle_count);
+
+/**
  * Fills `params` with the defaults: μ = 0.5, 8 cone edges, torque reference at the origin,
  * ρ = 1, no torsional friction, the fast method, and `struct_size`.
  *
@@ -1292,6 +1426,34 @@ gmc_status gmc_object_warning(const struct gmc_object *object,
                               char *buffer,
                               size_t capacity,
                               size_t *out_length);
+
+/**
+ * Copies the object's surface as graspmc uses it (welded vertices, degenerate triangles
+ * dropped; object frame, metres, after `unit_scale`): x y z of each vertex into `vertices`,
+ * which has room for `vertex_capacity` vertices (`3 × vertex_capacity` doubles), and the
+ * three vertex indices of each triangle (counter-clockwise seen from outside when the
+ * surface is consistently oriented) into `indices`, room for `triangle_capacity` triangles.
+ *
+ * `*out_vertex_count` and `*out_triangle_count` receive the full counts (`vertex_count` and
+ * `triangle_count` of `gmc_object_properties`) in any case. When either array is too small,
+ * nothing is copied and the result is `GMC_STATUS_BUFFER_TOO_SMALL`, so a call with NULL
+ * arrays and capacities of 0 learns the counts. The arrays may then be handed to a collision
+ * library (a Bullet `btTriangleIndexVertexArray`, for example) for a contact callback.
+ *
+ * # Safety
+ * `object` is NULL or a live handle; `vertices` NULL (with capacity 0) or valid for
+ * `3 × vertex_capacity` doubles; `indices` NULL (with capacity 0) or valid for
+ * `3 × triangle_capacity` values; `out_vertex_count` and `out_triangle_count` NULL or valid
+ * for one `size_t` each.
+ */
+GMC_MUST_USE
+gmc_status gmc_object_mesh(const struct gmc_object *object,
+                           double *vertices,
+                           size_t vertex_capacity,
+                           uint32_t *indices,
+                           size_t triangle_capacity,
+                           size_t *out_vertex_count,
+                           size_t *out_triangle_count);
 
 /**
  * `out = outer ∘ inner`: apply `inner`, then `outer`.

@@ -26,6 +26,15 @@ impl FfiError {
         }
     }
 
+    /// `GMC_STATUS_BUFFER_TOO_SMALL`: the caller's `argument` holds `capacity` `units`, `needed`
+    /// are needed.
+    pub(crate) fn buffer_too_small(argument: &str, capacity: usize, needed: usize, units: &str) -> Self {
+        Self {
+            status: gmc_status::BufferTooSmall,
+            message: format!("argument `{argument}` holds {capacity} {units}; {needed} are needed"),
+        }
+    }
+
     /// `GMC_STATUS_NULL_POINTER` for the named argument.
     pub(crate) fn null_pointer(argument: &str) -> Self {
         Self {

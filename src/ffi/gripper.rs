@@ -5,11 +5,16 @@ use std::sync::Arc;
 
 use super::error::FfiError;
 use super::gmc_status;
+use super::object::write_mesh;
 use super::pointer::{
-    Output, item_at, read_path, read_sized, read_slice, read_str, write_default, write_str,
+    Output, item_at, read_path, read_sized, read_slice, read_str, write_default, write_items, write_str,
 };
+use super::pose::gmc_pose;
 use super::shared::SharedHandle;
-use crate::gripper::{ClosingJoint, FingerSpec, GraspSpec, Gripper, GripperError, JointKind, UrdfOptions};
+use crate::gripper::{
+    ClosingJoint, CollisionGeometry, CollisionShape, FingerSpec, GraspSpec, Gripper, GripperError, JointKind,
+    UrdfOptions,
+};
 
 /// A gripper: its URDF model and grasp spec. Immutable and shareable between threads; an
 /// evaluator made from it keeps its own reference, so it may be freed at any time.
@@ -107,6 +112,75 @@ pub const GMC_JOINT_PRISMATIC: u32 = 1;
 pub const GMC_JOINT_REVOLUTE: u32 = 2;
 /// A continuous joint.
 pub const GMC_JOINT_CONTINUOUS: u32 = 3;
+
+/// The frame and axis of a joint, as `gmc_gripper_joint_frame` reports them.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gmc_joint_frame {
+    /// The joint frame in its parent link's frame: the URDF `<origin>`, which is also the
+    /// child link's frame at joint value 0. At value `v` the child frame is
+    /// `origin ∘ Trans(v·axis)` for a prismatic joint, `origin ∘ Rot(axis, v)` for a revolute
+    /// or continuous one.
+    pub origin: gmc_pose,
+    /// The unit axis in the joint frame (URDF `<axis>`, normalised; +x when the URDF gives
+    /// none, and meaningless for a fixed joint).
+    pub axis: [f64; 3],
+}
+
+/// A box (`gmc_collision_shape.kind`).
+pub const GMC_SHAPE_BOX: u32 = 0;
+/// A cylinder along the shape frame's z axis.
+pub const GMC_SHAPE_CYLINDER: u32 = 1;
+/// A capsule along the shape frame's z axis.
+pub const GMC_SHAPE_CAPSULE: u32 = 2;
+/// A sphere.
+pub const GMC_SHAPE_SPHERE: u32 = 3;
+/// A triangle mesh (`gmc_gripper_collision_mesh` copies it).
+pub const GMC_SHAPE_MESH: u32 = 4;
+
+/// A collision shape of a link, as `gmc_gripper_link_collisions` reports it (metres).
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gmc_collision_shape {
+    /// `GMC_SHAPE_BOX`, `GMC_SHAPE_CYLINDER`, `GMC_SHAPE_CAPSULE`, `GMC_SHAPE_SPHERE` or
+    /// `GMC_SHAPE_MESH`.
+    pub kind: u32,
+    /// Box: the full side lengths along the shape frame's x, y, z. Cylinder: radius, full
+    /// length, 0. Capsule: radius, length of the cylindrical part (without the caps), 0.
+    /// Sphere: radius, 0, 0. Mesh: 0, 0, 0 (the URDF scale is already in its vertices).
+    pub dimensions: [f64; 3],
+    /// The shape frame in the link frame (the URDF collision `<origin>`): boxes, cylinders,
+    /// capsules and spheres are centred on it, cylinders and capsules run along its z axis;
+    /// mesh vertices are in it.
+    pub origin: gmc_pose,
+    /// A mesh's vertex count (after welding); 0 for the other kinds.
+    pub mesh_vertex_count: usize,
+    /// A mesh's triangle count; 0 for the other kinds.
+    pub mesh_triangle_count: usize,
+}
+
+impl From<&CollisionShape> for gmc_collision_shape {
+    fn from(shape: &CollisionShape) -> Self {
+        let (kind, dimensions) = match &shape.geometry {
+            CollisionGeometry::Box { size } => (GMC_SHAPE_BOX, (*size).into()),
+            CollisionGeometry::Cylinder { radius, length } => (GMC_SHAPE_CYLINDER, [*radius, *length, 0.0]),
+            CollisionGeometry::Capsule { radius, length } => (GMC_SHAPE_CAPSULE, [*radius, *length, 0.0]),
+            CollisionGeometry::Sphere { radius } => (GMC_SHAPE_SPHERE, [*radius, 0.0, 0.0]),
+            CollisionGeometry::Mesh { .. } => (GMC_SHAPE_MESH, [0.0; 3]),
+        };
+        let (mesh_vertex_count, mesh_triangle_count) = shape
+            .shape
+            .as_trimesh()
+            .map_or((0, 0), |mesh| (mesh.vertices().len(), mesh.indices().len()));
+        gmc_collision_shape {
+            kind,
+            dimensions,
+            origin: shape.geometry_origin.into(),
+            mesh_vertex_count,
+            mesh_triangle_count,
+        }
+    }
+}
 
 /// The first published layout of `gmc_gripper_options`: every field up to `closing_joint_count`.
 const GRIPPER_OPTIONS_MINIMUM: usize = std::mem::size_of::<gmc_gripper_options>();
@@ -383,5 +457,119 @@ pub unsafe extern "C" fn gmc_gripper_joint(
         // SAFETY: per the contract.
         unsafe { out.write(info) };
         Ok(())
+    })
+}
+
+/// Writes the origin and axis of joint `index` into `*out` (joints are numbered as in
+/// `gmc_gripper_joint`, whose `parent_link` and `child_link` name the links it joins). With
+/// them and the collision shapes of `gmc_gripper_link_collisions`, a contact callback places
+/// every link without reading the URDF itself. `*out` is written only on success;
+/// `GMC_STATUS_INVALID_ARGUMENT` for an index out of range.
+///
+/// # Safety
+/// `gripper` is NULL or a live handle; `out` NULL or valid for one `gmc_joint_frame`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_gripper_joint_frame(
+    gripper: *const gmc_gripper,
+    index: usize,
+    out: *mut gmc_joint_frame,
+) -> gmc_status {
+    ffi_guard!({
+        let out = Output::new(out, "out")?;
+        // SAFETY: per the contract.
+        let gripper = unsafe { gmc_gripper::borrow(gripper, "gripper") }?;
+        let joint = item_at(gripper.model().joints(), index, "joint")?;
+        let frame = gmc_joint_frame {
+            origin: joint.origin.into(),
+            axis: joint.axis.into_inner().into(),
+        };
+        // SAFETY: per the contract.
+        unsafe { out.write(frame) };
+        Ok(())
+    })
+}
+
+/// Copies the collision shapes of link `link` (in URDF order) into `shapes`, which has room
+/// for `capacity` of them, and their number into `*out_count` in any case. When they do not
+/// fit nothing is copied and the result is `GMC_STATUS_BUFFER_TOO_SMALL`, so a call with NULL
+/// and a capacity of 0 learns the count (and returns `GMC_STATUS_OK` only for a link without
+/// shapes). A link without collision geometry (a TCP frame) has
+/// none. `GMC_STATUS_INVALID_ARGUMENT` for a link index out of range.
+///
+/// # Safety
+/// `gripper` is NULL or a live handle; `shapes` NULL (with capacity 0) or valid for
+/// `capacity` `gmc_collision_shape`s; `out_count` NULL or valid for one `size_t`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_gripper_link_collisions(
+    gripper: *const gmc_gripper,
+    link: usize,
+    shapes: *mut gmc_collision_shape,
+    capacity: usize,
+    out_count: *mut usize,
+) -> gmc_status {
+    ffi_guard!({
+        // SAFETY: per the contract.
+        let gripper = unsafe { gmc_gripper::borrow(gripper, "gripper") }?;
+        let link = item_at(gripper.model().links(), link, "link")?;
+        let described = link.collisions.iter().map(gmc_collision_shape::from);
+        // SAFETY: per the contract.
+        unsafe { write_items(described, shapes, capacity, out_count, "shapes", "shapes") }
+    })
+}
+
+/// Copies the triangle mesh of collision shape `shape` of link `link` (a `GMC_SHAPE_MESH`) in
+/// the shape frame, metres, URDF scale applied: x y z of each vertex into `vertices` (room for
+/// `vertex_capacity` vertices, `3 × vertex_capacity` doubles) and three vertex indices per
+/// triangle into `indices` (room for `triangle_capacity` triangles), the counts into
+/// `*out_vertex_count` and `*out_triangle_count` in any case, as `gmc_object_mesh` does; when
+/// either array is too small nothing is copied and the result is
+/// `GMC_STATUS_BUFFER_TOO_SMALL`. `GMC_STATUS_INVALID_ARGUMENT` for an index out of range or a
+/// shape that is not a mesh.
+///
+/// # Safety
+/// `gripper` is NULL or a live handle; `vertices` NULL (with capacity 0) or valid for
+/// `3 × vertex_capacity` doubles; `indices` NULL (with capacity 0) or valid for
+/// `3 × triangle_capacity` values; the counts NULL or valid for one `size_t` each.
+#[unsafe(no_mangle)]
+#[must_use]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn gmc_gripper_collision_mesh(
+    gripper: *const gmc_gripper,
+    link: usize,
+    shape: usize,
+    vertices: *mut f64,
+    vertex_capacity: usize,
+    indices: *mut u32,
+    triangle_capacity: usize,
+    out_vertex_count: *mut usize,
+    out_triangle_count: *mut usize,
+) -> gmc_status {
+    ffi_guard!({
+        // SAFETY: per the contract.
+        let gripper = unsafe { gmc_gripper::borrow(gripper, "gripper") }?;
+        let collision = item_at(
+            &item_at(gripper.model().links(), link, "link")?.collisions,
+            shape,
+            "shape",
+        )?;
+        let mesh = collision
+            .shape
+            .as_trimesh()
+            .ok_or_else(|| FfiError::invalid_argument("shape", "is not a mesh"))?;
+        // SAFETY: per the contract.
+        unsafe {
+            write_mesh(
+                mesh.vertices().iter().map(|v| [v.x, v.y, v.z]),
+                mesh.indices(),
+                vertices,
+                vertex_capacity,
+                indices,
+                triangle_capacity,
+                out_vertex_count,
+                out_triangle_count,
+            )
+        }
     })
 }

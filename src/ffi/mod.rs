@@ -32,10 +32,12 @@ pub use evaluator::{
     gmc_evaluator_options_default, gmc_grasp_result, gmc_quality_callback,
 };
 pub use gripper::{
-    GMC_JOINT_CONTINUOUS, GMC_JOINT_FIXED, GMC_JOINT_PRISMATIC, GMC_JOINT_REVOLUTE, gmc_closing_joint,
-    gmc_gripper, gmc_gripper_counts, gmc_gripper_free, gmc_gripper_joint, gmc_gripper_joint_name,
+    GMC_JOINT_CONTINUOUS, GMC_JOINT_FIXED, GMC_JOINT_PRISMATIC, GMC_JOINT_REVOLUTE, GMC_SHAPE_BOX,
+    GMC_SHAPE_CAPSULE, GMC_SHAPE_CYLINDER, GMC_SHAPE_MESH, GMC_SHAPE_SPHERE, gmc_closing_joint,
+    gmc_collision_shape, gmc_gripper, gmc_gripper_collision_mesh, gmc_gripper_counts, gmc_gripper_free,
+    gmc_gripper_joint, gmc_gripper_joint_frame, gmc_gripper_joint_name, gmc_gripper_link_collisions,
     gmc_gripper_link_name, gmc_gripper_load_urdf, gmc_gripper_options, gmc_gripper_options_default,
-    gmc_joint_info,
+    gmc_joint_frame, gmc_joint_info,
 };
 pub use gws::{
     GMC_GWS_MAX_WRENCHES, GMC_GWS_METHOD_FAST, GMC_GWS_METHOD_HULL, gmc_contact, gmc_gws_evaluate,
@@ -43,7 +45,8 @@ pub use gws::{
 };
 pub use object::{
     gmc_object, gmc_object_free, gmc_object_from_triangles, gmc_object_info, gmc_object_load_mesh,
-    gmc_object_options, gmc_object_options_default, gmc_object_properties, gmc_object_warning,
+    gmc_object_mesh, gmc_object_options, gmc_object_options_default, gmc_object_properties,
+    gmc_object_warning,
 };
 pub use pose::{
     gmc_pose, gmc_pose_compose, gmc_pose_from_dual_quaternion, gmc_pose_from_matrix, gmc_pose_inverse,

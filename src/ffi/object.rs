@@ -5,7 +5,9 @@ use std::sync::Arc;
 
 use super::error::FfiError;
 use super::gmc_status;
-use super::pointer::{Output, item_at, read_path, read_sized, read_slice, write_default, write_str};
+use super::pointer::{
+    Output, OutputArray, item_at, read_path, read_sized, read_slice, write_default, write_str,
+};
 use super::shared::SharedHandle;
 use crate::geometry::{MeshErrorKind, TriangleMesh};
 use crate::object::{GraspObject, ObjectError, ObjectOptions};
@@ -255,5 +257,94 @@ pub unsafe extern "C" fn gmc_object_warning(
         let warning = item_at(object.warnings(), index, "warning")?;
         // SAFETY: per the contract.
         unsafe { write_str(warning, buffer, capacity, out_length) }
+    })
+}
+
+/// Copies a triangle mesh into the caller's arrays: x y z of each vertex into `vertices`
+/// (room for `vertex_capacity` vertices, `3 × vertex_capacity` doubles) and the three vertex
+/// indices of each triangle into `indices` (room for `triangle_capacity` triangles), their
+/// numbers into `*out_vertex_count` and `*out_triangle_count` in any case. When either array
+/// is too small nothing is copied and the result is `GMC_STATUS_BUFFER_TOO_SMALL`.
+///
+/// # Safety
+/// `vertices` is NULL or valid for `3 × vertex_capacity` doubles, `indices` for
+/// `3 × triangle_capacity` values; the counts NULL or valid for one `size_t` each.
+#[allow(clippy::too_many_arguments)]
+pub(crate) unsafe fn write_mesh(
+    mesh_vertices: impl ExactSizeIterator<Item = [f64; 3]>,
+    mesh_triangles: &[[u32; 3]],
+    vertices: *mut f64,
+    vertex_capacity: usize,
+    indices: *mut u32,
+    triangle_capacity: usize,
+    out_vertex_count: *mut usize,
+    out_triangle_count: *mut usize,
+) -> Result<(), FfiError> {
+    let out_vertex_count = Output::new(out_vertex_count, "out_vertex_count")?;
+    let out_triangle_count = Output::new(out_triangle_count, "out_triangle_count")?;
+    // Whole vertices and triangles: `[f64; 3]` and `[u32; 3]` have the alignment of their
+    // element, so the caller's arrays are arrays of them.
+    let vertex_array = OutputArray::new(vertices.cast::<[f64; 3]>(), vertex_capacity, "vertices")?;
+    let index_array = OutputArray::new(indices.cast::<[u32; 3]>(), triangle_capacity, "indices")?;
+    // SAFETY: per the contract.
+    unsafe {
+        out_vertex_count.write(mesh_vertices.len());
+        out_triangle_count.write(mesh_triangles.len());
+    }
+    vertex_array.check_room(mesh_vertices.len(), "vertices")?;
+    index_array.check_room(mesh_triangles.len(), "triangles")?;
+    // SAFETY: per the contract, the arrays hold their capacities.
+    unsafe {
+        vertex_array.write(mesh_vertices);
+        index_array.write(mesh_triangles.iter().copied());
+    }
+    Ok(())
+}
+
+/// Copies the object's surface as graspmc uses it (welded vertices, degenerate triangles
+/// dropped; object frame, metres, after `unit_scale`): x y z of each vertex into `vertices`,
+/// which has room for `vertex_capacity` vertices (`3 × vertex_capacity` doubles), and the
+/// three vertex indices of each triangle (counter-clockwise seen from outside when the
+/// surface is consistently oriented) into `indices`, room for `triangle_capacity` triangles.
+///
+/// `*out_vertex_count` and `*out_triangle_count` receive the full counts (`vertex_count` and
+/// `triangle_count` of `gmc_object_properties`) in any case. When either array is too small,
+/// nothing is copied and the result is `GMC_STATUS_BUFFER_TOO_SMALL`, so a call with NULL
+/// arrays and capacities of 0 learns the counts. The arrays may then be handed to a collision
+/// library (a Bullet `btTriangleIndexVertexArray`, for example) for a contact callback.
+///
+/// # Safety
+/// `object` is NULL or a live handle; `vertices` NULL (with capacity 0) or valid for
+/// `3 × vertex_capacity` doubles; `indices` NULL (with capacity 0) or valid for
+/// `3 × triangle_capacity` values; `out_vertex_count` and `out_triangle_count` NULL or valid
+/// for one `size_t` each.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_object_mesh(
+    object: *const gmc_object,
+    vertices: *mut f64,
+    vertex_capacity: usize,
+    indices: *mut u32,
+    triangle_capacity: usize,
+    out_vertex_count: *mut usize,
+    out_triangle_count: *mut usize,
+) -> gmc_status {
+    ffi_guard!({
+        // SAFETY: per the contract.
+        let object = unsafe { gmc_object::borrow(object, "object") }?;
+        let mesh = object.mesh();
+        // SAFETY: per the contract.
+        unsafe {
+            write_mesh(
+                mesh.vertices().iter().map(|v| [v.x, v.y, v.z]),
+                mesh.triangles(),
+                vertices,
+                vertex_capacity,
+                indices,
+                triangle_capacity,
+                out_vertex_count,
+                out_triangle_count,
+            )
+        }
     })
 }

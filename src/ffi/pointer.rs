@@ -127,16 +127,92 @@ pub(crate) unsafe fn write_str(
     // SAFETY: per the caller's contract.
     unsafe { out_length.write(text.len()) };
     if capacity <= text.len() {
-        return Err(FfiError {
-            status: super::gmc_status::BufferTooSmall,
-            message: format!("the buffer holds {capacity} bytes; {} are needed", text.len() + 1),
-        });
+        return Err(FfiError::buffer_too_small(
+            "buffer",
+            capacity,
+            text.len() + 1,
+            "bytes",
+        ));
     }
     // SAFETY: buffer holds capacity > text.len() bytes per the caller's contract.
     unsafe {
         std::ptr::copy_nonoverlapping(text.as_ptr(), buffer.cast::<u8>(), text.len());
         buffer.add(text.len()).write(0);
     }
+    Ok(())
+}
+
+/// A caller's output array of `capacity` items, checked: NULL only with a capacity of 0.
+///
+/// The convention of every array output: the function writes the number of items it has in
+/// any case, and when they do not all fit it copies nothing and returns
+/// `GMC_STATUS_BUFFER_TOO_SMALL` (as [`write_str`] does for text), so a caller learns the count
+/// with a NULL array and a capacity of 0 (`GMC_STATUS_OK` only when there are no items).
+pub(crate) struct OutputArray<T> {
+    pointer: *mut T,
+    capacity: usize,
+    argument: &'static str,
+}
+
+impl<T> OutputArray<T> {
+    /// Checks the array `argument` of `capacity` items.
+    pub(crate) fn new(pointer: *mut T, capacity: usize, argument: &'static str) -> Result<Self, FfiError> {
+        if pointer.is_null() && capacity > 0 {
+            return Err(FfiError::null_pointer(argument));
+        }
+        Ok(Self {
+            pointer,
+            capacity,
+            argument,
+        })
+    }
+
+    /// `Err(BufferTooSmall)` unless `count` items fit; `units` names them in the message.
+    pub(crate) fn check_room(&self, count: usize, units: &str) -> Result<(), FfiError> {
+        if count > self.capacity {
+            return Err(FfiError::buffer_too_small(
+                self.argument,
+                self.capacity,
+                count,
+                units,
+            ));
+        }
+        Ok(())
+    }
+
+    /// Writes `items` from the start of the array, at most `capacity` of them.
+    ///
+    /// # Safety
+    /// The pointer given to [`OutputArray::new`] is valid for writing `capacity` items.
+    pub(crate) unsafe fn write(&self, items: impl IntoIterator<Item = T>) {
+        for (index, item) in items.into_iter().take(self.capacity).enumerate() {
+            // SAFETY: index < capacity, valid per the caller's contract.
+            unsafe { self.pointer.add(index).write(item) };
+        }
+    }
+}
+
+/// Copies `items` into the caller's array `buffer` of `capacity` items and their number into
+/// `*out_count`, following the [`OutputArray`] convention.
+///
+/// # Safety
+/// `buffer` is NULL or valid for writing `capacity` items; `out_count` NULL or valid for one
+/// `size_t`.
+pub(crate) unsafe fn write_items<T>(
+    items: impl ExactSizeIterator<Item = T>,
+    buffer: *mut T,
+    capacity: usize,
+    out_count: *mut usize,
+    argument: &'static str,
+    units: &str,
+) -> Result<(), FfiError> {
+    let out_count = Output::new(out_count, "out_count")?;
+    let buffer = OutputArray::new(buffer, capacity, argument)?;
+    // SAFETY: per the caller's contract.
+    unsafe { out_count.write(items.len()) };
+    buffer.check_room(items.len(), units)?;
+    // SAFETY: per the caller's contract.
+    unsafe { buffer.write(items) };
     Ok(())
 }
 

@@ -8,8 +8,13 @@ use crate::pose::Pose;
 /// One collision shape of a link, placed in the link frame.
 #[derive(Clone)]
 pub struct CollisionShape {
-    /// The shape's pose in its link's frame.
+    /// The pose of the parry `shape` in its link's frame.
     pub origin: Pose,
+    /// The pose of the geometry's own frame in its link's frame, as the URDF's `<origin>`
+    /// gives it: a box centred and aligned with it, a cylinder or capsule centred on its z
+    /// axis, a mesh in its file's (scaled) coordinates. It differs from `origin` where parry's
+    /// shape has another axis (cylinders run along parry's y).
+    pub geometry_origin: Pose,
     /// What the URDF said it is, for queries and messages.
     pub geometry: CollisionGeometry,
     /// The parry shape, in the shape's own frame.
@@ -20,6 +25,7 @@ impl std::fmt::Debug for CollisionShape {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("CollisionShape")
             .field("origin", &self.origin)
+            .field("geometry_origin", &self.geometry_origin)
             .field("geometry", &self.geometry)
             .finish_non_exhaustive()
     }

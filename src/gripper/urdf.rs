@@ -293,6 +293,7 @@ fn build_link(link: &urdf_rs::Link, resolver: &MeshResolver) -> Result<Link, Gri
             };
             Ok(CollisionShape {
                 origin: origin.compose(&shape_in_origin),
+                geometry_origin: origin,
                 geometry,
                 shape,
             })
