@@ -4,8 +4,8 @@
 #   cmake --build build-examples && ./build-examples/map_grasp
 #
 # The Bullet contact evaluator (bullet_evaluator, bullet_agreement) is built when pkg-config
-# finds Bullet (`bullet-float64`, Debian's libbullet-dev) and urdfdom (liburdfdom-dev);
-# -DGRASPMC_REQUIRE_BULLET=ON makes them required.
+# finds Bullet (`bullet-float64`, Debian's libbullet-dev); -DGRASPMC_REQUIRE_BULLET=ON makes it
+# required.
 cmake_minimum_required(VERSION 3.22)
 project(graspmc_examples LANGUAGES C CXX)
 
@@ -16,7 +16,7 @@ set_target_properties(map_grasp PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
 target_compile_options(map_grasp PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(map_grasp PRIVATE GraspMC::graspmc)
 
-option(GRASPMC_REQUIRE_BULLET "Fail when Bullet or urdfdom is missing instead of skipping the Bullet examples" OFF)
+option(GRASPMC_REQUIRE_BULLET "Fail when Bullet is missing instead of skipping the Bullet examples" OFF)
 set(GRASPMC_BULLET_MODULE "bullet-float64" CACHE STRING
     "pkg-config module of Bullet: bullet-float64 (double precision) or bullet (single)")
 set(GRASPMC_EXAMPLE_GRIPPER "${CMAKE_CURRENT_SOURCE_DIR}/../ffi-tests/data/box_gripper.urdf" CACHE FILEPATH
@@ -26,24 +26,22 @@ find_package(PkgConfig)
 if(PkgConfig_FOUND)
   if(GRASPMC_REQUIRE_BULLET)
     pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET ${GRASPMC_BULLET_MODULE})
-    pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
   else()
     pkg_check_modules(BULLET IMPORTED_TARGET ${GRASPMC_BULLET_MODULE})
-    pkg_check_modules(URDFDOM IMPORTED_TARGET urdfdom)
   endif()
 elseif(GRASPMC_REQUIRE_BULLET)
-  message(FATAL_ERROR "pkg-config is needed to find Bullet and urdfdom")
+  message(FATAL_ERROR "pkg-config is needed to find Bullet")
 endif()
 
-if(BULLET_FOUND AND URDFDOM_FOUND)
+if(BULLET_FOUND)
   foreach(program bullet_evaluator bullet_agreement)
     add_executable(${program} ${program}.cpp)
     set_target_properties(${program} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
     target_compile_options(${program} PRIVATE -Wall -Wextra -Wpedantic)
     target_compile_definitions(${program} PRIVATE GMC_EXAMPLE_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                   GMC_EXAMPLE_GRIPPER="${GRASPMC_EXAMPLE_GRIPPER}")
-    target_link_libraries(${program} PRIVATE GraspMC::graspmc PkgConfig::BULLET PkgConfig::URDFDOM)
+    target_link_libraries(${program} PRIVATE GraspMC::graspmc PkgConfig::BULLET)
   endforeach()
 else()
-  message(STATUS "Bullet (${GRASPMC_BULLET_MODULE}) or urdfdom not found: the Bullet examples are not built")
+  message(STATUS "Bullet (${GRASPMC_BULLET_MODULE}) not found: the Bullet examples are not built")
 endif()

@@ -214,23 +214,8 @@ int run(int argc, char **argv) {
   gmc_object_info info;
   gmc_bullet::check("gmc_object_properties", gmc_object_properties(object.get(), &info));
 
-  // The example reads the mesh file itself (the C API does not hand out triangles): check it
-  // is the surface graspmc has (graspmc's mesh reader rounds coordinates to single precision,
-  // a few nanometres here).
-  const gmc_bullet::Mesh mesh = gmc_bullet::load_mesh(mesh_path);
-  btVector3 low(INFINITY, INFINITY, INFINITY), high(-INFINITY, -INFINITY, -INFINITY);
-  for (size_t v = 0; v < mesh.vertex_count(); ++v) {
-    const btVector3 p(mesh.vertices[3 * v], mesh.vertices[3 * v + 1], mesh.vertices[3 * v + 2]);
-    low.setMin(p);
-    high.setMax(p);
-  }
-  const double bounds_error = std::max((low - btVector3(info.bounds_min[0], info.bounds_min[1], info.bounds_min[2])).length(),
-                                       (high - btVector3(info.bounds_max[0], info.bounds_max[1], info.bounds_max[2])).length());
-  if (mesh.triangle_count() != info.triangle_count || bounds_error > 1e-6) {
-    std::fprintf(stderr, "bullet_agreement: %s: %zu triangles here, %zu in graspmc (bounds differ by %g m)\n",
-                 mesh_path.c_str(), mesh.triangle_count(), info.triangle_count, bounds_error);
-    return 1;
-  }
+  // The surface graspmc has, for Bullet and for drawing poses.
+  const gmc_bullet::Mesh mesh = gmc_bullet::object_mesh(object.get());
 
   const gmc_evaluator *builtin_handle = nullptr;
   gmc_bullet::check("gmc_evaluator_new_builtin",
@@ -246,7 +231,7 @@ int run(int argc, char **argv) {
   std::unique_ptr<const gmc_evaluator, void (*)(const gmc_evaluator *)> builtin_patch(patch_handle, gmc_evaluator_free);
   gmc_bullet::Options bullet_options;
   bullet_options.clip_faces = clip_faces;
-  gmc_bullet::ContactEvaluator bullet(mesh, gmc_bullet::BoxGripper(urdf, spec, gripper.get()), bullet_options);
+  gmc_bullet::ContactEvaluator bullet(mesh, gmc_bullet::BoxGripper(gripper.get(), spec), bullet_options);
   gmc_gws_params params;
   gmc_bullet::check("gmc_gws_params_default", gmc_gws_params_default(&params));
   std::copy(info.center_of_mass, info.center_of_mass + 3, params.torque_reference);

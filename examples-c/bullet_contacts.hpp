@@ -1,9 +1,10 @@
 // A graspmc contact evaluator on Bullet: a box-finger parallel gripper closed onto a triangle
 // mesh, its contacts handed to graspmc, which computes the Grasp Wrench Space quality.
 //
-// Header-only, C++17. Needs graspmc (graspmc.h), Bullet's collision library (pkg-config
-// `bullet-float64`, or `bullet` for single precision) and urdfdom (pkg-config `urdfdom`, the
-// reference URDF parser) for the gripper geometry, which graspmc's C API does not expose.
+// Header-only, C++17. Needs graspmc (graspmc.h) and Bullet's collision library (pkg-config
+// `bullet-float64`, or `bullet` for single precision). The object's triangles and the gripper's
+// boxes and joint frames come from graspmc's handles (gmc_object_mesh,
+// gmc_gripper_link_collisions, gmc_gripper_joint_frame): no file is read twice.
 //
 // Conventions are graspmc's (DESIGN §6): metres; a grasp is the pose of the gripper frame in
 // the object frame; the object sits at the identity of the Bullet world; a contact is a point
@@ -26,27 +27,21 @@
 //      (Bullet's own clipping, Options::clip_faces, is 40 times slower and in 3.24 drops
 //      corners that are within the prediction.)
 //
-// The gripper: every link's collision geometry must be boxes (URDF <box>); each finger is one
+// The gripper: every link's collision geometry must be boxes (GMC_SHAPE_BOX); each finger is one
 // prismatic joint (the links it moves translate; mimic joints that follow it move along), with
 // its open and closed values given in a GripperSpec, the same spec handed to graspmc. Joints
 // in no finger follow their mimic leader or stay at 0 clamped into their limits, as in graspmc.
 #pragma once
 
 #include <btBulletCollisionCommon.h>
-#include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <functional>
-#include <map>
 #include <memory>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -68,109 +63,6 @@ struct Mesh {
   size_t triangle_count() const { return indices.size() / 3; }
 };
 
-namespace detail {
-
-inline std::string lowercase_extension(const std::string &path) {
-  const size_t dot = path.find_last_of('.');
-  std::string extension = dot == std::string::npos ? "" : path.substr(dot + 1);
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return extension;
-}
-
-// OBJ: `v x y z [...]` and `f a b c [...]` lines (polygons as fans; `a/t/n` and negative
-// indices accepted); everything else is ignored.
-inline Mesh read_obj(const std::string &path, std::istream &in) {
-  Mesh mesh;
-  std::string line;
-  size_t line_number = 0;
-  while (std::getline(in, line)) {
-    ++line_number;
-    std::istringstream fields(line);
-    std::string tag;
-    fields >> tag;
-    if (tag == "v") {
-      double x, y, z;
-      if (!(fields >> x >> y >> z)) {
-        throw std::runtime_error(path + ":" + std::to_string(line_number) + ": malformed vertex");
-      }
-      mesh.vertices.insert(mesh.vertices.end(), {x, y, z});
-    } else if (tag == "f") {
-      std::vector<uint32_t> polygon;
-      std::string corner;
-      while (fields >> corner) {
-        const long index = std::stol(corner.substr(0, corner.find('/')));
-        const long count = static_cast<long>(mesh.vertex_count());
-        const long resolved = index < 0 ? count + index : index - 1;
-        if (index == 0 || resolved < 0 || resolved >= count) {
-          throw std::runtime_error(path + ":" + std::to_string(line_number) + ": vertex index out of range");
-        }
-        polygon.push_back(static_cast<uint32_t>(resolved));
-      }
-      for (size_t k = 1; k + 1 < polygon.size(); ++k) {
-        mesh.indices.insert(mesh.indices.end(), {polygon[0], polygon[k], polygon[k + 1]});
-      }
-    }
-  }
-  return mesh;
-}
-
-// STL, binary or ASCII; vertices are not welded (Bullet does not need it).
-inline Mesh read_stl(const std::string &path, const std::string &bytes) {
-  Mesh mesh;
-  auto add_vertex = [&mesh](double x, double y, double z) {
-    mesh.indices.push_back(static_cast<uint32_t>(mesh.vertex_count()));
-    mesh.vertices.insert(mesh.vertices.end(), {x, y, z});
-  };
-  uint32_t count = 0;
-  if (bytes.size() >= 84) std::memcpy(&count, bytes.data() + 80, 4);
-  if (bytes.size() >= 84 && bytes.size() == 84 + 50 * static_cast<size_t>(count)) {
-    for (uint32_t t = 0; t < count; ++t) {
-      const char *record = bytes.data() + 84 + 50 * static_cast<size_t>(t);
-      for (int corner = 0; corner < 3; ++corner) {
-        float xyz[3];
-        std::memcpy(xyz, record + 12 + 12 * corner, sizeof xyz);
-        add_vertex(xyz[0], xyz[1], xyz[2]);
-      }
-    }
-    return mesh;
-  }
-  std::istringstream in(bytes);
-  std::string word;
-  while (in >> word) {
-    if (word == "vertex") {
-      double x, y, z;
-      if (!(in >> x >> y >> z)) throw std::runtime_error(path + ": malformed ASCII STL vertex");
-      add_vertex(x, y, z);
-    }
-  }
-  if (mesh.indices.size() % 3 != 0) throw std::runtime_error(path + ": ASCII STL facet without 3 vertices");
-  return mesh;
-}
-
-}  // namespace detail
-
-// Reads an OBJ or STL file (by extension), in its own units times `unit_scale` (metres per
-// unit, as gmc_object_options.unit_scale).
-inline Mesh load_mesh(const std::string &path, double unit_scale = 1.0) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw std::runtime_error(path + ": cannot open");
-  const std::string extension = detail::lowercase_extension(path);
-  Mesh mesh;
-  if (extension == "obj") {
-    mesh = detail::read_obj(path, file);
-  } else if (extension == "stl") {
-    std::ostringstream bytes;
-    bytes << file.rdbuf();
-    mesh = detail::read_stl(path, bytes.str());
-  } else {
-    throw std::runtime_error(path + ": not an .obj or .stl file");
-  }
-  if (mesh.triangle_count() == 0) throw std::runtime_error(path + ": no triangles");
-  for (double &value : mesh.vertices) value *= unit_scale;
-  return mesh;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Poses and small helpers
 
@@ -178,11 +70,6 @@ inline btTransform to_bullet(const gmc_pose &pose) {
   const double *q = pose.orientation;  // w x y z
   return btTransform(btQuaternion(q[1], q[2], q[3], q[0]),
                      btVector3(pose.position[0], pose.position[1], pose.position[2]));
-}
-
-inline btTransform to_bullet(const urdf::Pose &pose) {
-  return btTransform(btQuaternion(pose.rotation.x, pose.rotation.y, pose.rotation.z, pose.rotation.w),
-                     btVector3(pose.position.x, pose.position.y, pose.position.z));
 }
 
 inline gmc_contact make_contact(const btVector3 &point, const btVector3 &normal) {
@@ -203,6 +90,18 @@ inline std::string graspmc_error(const char *what, gmc_status status) {
 
 inline void check(const char *what, gmc_status status) {
   if (status != GMC_STATUS_OK) throw std::runtime_error(graspmc_error(what, status));
+}
+// The surface graspmc has for `object` (welded vertices, object frame, metres).
+inline Mesh object_mesh(const gmc_object *object) {
+  size_t vertex_count = 0, triangle_count = 0;
+  const gmc_status sized = gmc_object_mesh(object, nullptr, 0, nullptr, 0, &vertex_count, &triangle_count);
+  if (sized != GMC_STATUS_BUFFER_TOO_SMALL) check("gmc_object_mesh", sized);
+  Mesh mesh;
+  mesh.vertices.resize(3 * vertex_count);
+  mesh.indices.resize(3 * triangle_count);
+  check("gmc_object_mesh", gmc_object_mesh(object, mesh.vertices.data(), vertex_count, mesh.indices.data(),
+                                           triangle_count, &vertex_count, &triangle_count));
+  return mesh;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -247,39 +146,49 @@ struct LinkBox {
   btVector3 half_extents;
 };
 
-// The kinematics and box geometry of a gripper, read from its URDF with urdfdom and checked
-// against the same gripper loaded by graspmc (joint names, kinds, limits, finger count).
+// The kinematics and box geometry of a gripper as graspmc loaded it (its links, joints with
+// their frames and axes, and each link's collision boxes), with the grasp spec it was given.
 class BoxGripper {
  public:
-  BoxGripper(const std::string &urdf_path, const GripperSpec &spec, const gmc_gripper *graspmc_gripper)
-      : spec_(spec) {
-    model_ = urdf::parseURDFFile(urdf_path);
-    if (!model_) throw std::runtime_error(urdf_path + ": urdfdom could not parse it");
-    // Links parents first, so that forward kinematics is one pass.
-    std::function<void(const urdf::LinkConstSharedPtr &, int)> visit = [&](const urdf::LinkConstSharedPtr &link,
-                                                                            int parent_joint) {
-      const size_t index = links_.size();
-      links_.push_back(link->name);
-      link_parent_joint_.push_back(parent_joint);
-      for (const auto &collision : link->collision_array) {
-        if (!collision->geometry || collision->geometry->type != urdf::Geometry::BOX) {
-          throw std::runtime_error(urdf_path + ": link `" + link->name +
-                                   "` has a collision that is not a <box>; this example handles box grippers");
+  BoxGripper(const gmc_gripper *gripper, const GripperSpec &spec) : spec_(spec) {
+    size_t link_count = 0, joint_count = 0, finger_count = 0;
+    check("gmc_gripper_counts", gmc_gripper_counts(gripper, &link_count, &joint_count, &finger_count));
+    if (finger_count != spec.fingers.size()) throw std::runtime_error("the gripper was loaded with another spec");
+    for (size_t link = 0; link < link_count; ++link) {
+      links_.push_back(name_of(gripper, link, gmc_gripper_link_name, "gmc_gripper_link_name"));
+      size_t count = 0;
+      const gmc_status sized = gmc_gripper_link_collisions(gripper, link, nullptr, 0, &count);
+      if (sized != GMC_STATUS_BUFFER_TOO_SMALL) check("gmc_gripper_link_collisions", sized);
+      std::vector<gmc_collision_shape> shapes(count);
+      check("gmc_gripper_link_collisions", gmc_gripper_link_collisions(gripper, link, shapes.data(), count, &count));
+      for (const gmc_collision_shape &shape : shapes) {
+        if (shape.kind != GMC_SHAPE_BOX) {
+          throw std::runtime_error("link `" + links_.back() +
+                                   "` has a collision that is not a box; this example handles box grippers");
         }
-        const auto &dim = std::static_pointer_cast<const urdf::Box>(collision->geometry)->dim;
-        boxes_.push_back({index, to_bullet(collision->origin), btVector3(dim.x, dim.y, dim.z) * 0.5});
+        boxes_.push_back({link, to_bullet(shape.origin),
+                          btVector3(shape.dimensions[0], shape.dimensions[1], shape.dimensions[2]) * 0.5});
       }
-      for (const auto &joint : link->child_joints) {
-        joints_.push_back(joint);
-        joint_child_.push_back(links_.size());
-        joint_parent_.push_back(index);
-        visit(model_->getLink(joint->child_link_name), static_cast<int>(joints_.size() - 1));
-      }
-    };
-    visit(model_->getRoot(), -1);
+    }
+    // graspmc numbers joints parents first, so forward kinematics is one pass over them.
+    for (size_t j = 0; j < joint_count; ++j) {
+      Joint joint;
+      joint.name = name_of(gripper, j, gmc_gripper_joint_name, "gmc_gripper_joint_name");
+      check("gmc_gripper_joint", gmc_gripper_joint(gripper, j, &joint.info));
+      gmc_joint_frame frame;
+      check("gmc_gripper_joint_frame", gmc_gripper_joint_frame(gripper, j, &frame));
+      joint.origin = to_bullet(frame.origin);
+      joint.axis = btVector3(frame.axis[0], frame.axis[1], frame.axis[2]);
+      joints_.push_back(joint);
+    }
     frame_link_ = link_index(spec.frame_link);
-    for (const FingerSpec &finger : spec.fingers) finger_joints_.push_back(joint_index(finger.joint));
-    cross_check(graspmc_gripper);
+    for (const FingerSpec &finger : spec.fingers) {
+      const size_t j = joint_index(finger.joint);
+      if (joints_[j].info.kind != GMC_JOINT_PRISMATIC) {
+        throw std::runtime_error("finger joint `" + finger.joint + "` is not prismatic");
+      }
+      finger_joints_.push_back(j);
+    }
   }
 
   size_t finger_count() const { return spec_.fingers.size(); }
@@ -291,20 +200,15 @@ class BoxGripper {
   std::vector<btTransform> link_poses(const std::vector<double> &closure) const {
     const std::vector<double> values = joint_values(closure);
     std::vector<btTransform> in_root(links_.size(), btTransform::getIdentity());
-    for (size_t link = 0; link < links_.size(); ++link) {
-      const int j = link_parent_joint_[link];
-      if (j < 0) continue;
-      const urdf::Joint &joint = *joints_[j];
+    for (size_t j = 0; j < joints_.size(); ++j) {
+      const Joint &joint = joints_[j];
       btTransform motion = btTransform::getIdentity();
-      const btVector3 axis(joint.axis.x, joint.axis.y, joint.axis.z);
-      if (joint.type == urdf::Joint::PRISMATIC) {
-        motion.setOrigin(axis * values[j]);
-      } else if (joint.type == urdf::Joint::REVOLUTE || joint.type == urdf::Joint::CONTINUOUS) {
-        motion.setRotation(btQuaternion(axis, values[j]));
-      } else if (joint.type != urdf::Joint::FIXED) {
-        throw std::runtime_error("joint `" + joint.name + "`: floating and planar joints are not supported");
+      if (joint.info.kind == GMC_JOINT_PRISMATIC) {
+        motion.setOrigin(joint.axis * values[j]);
+      } else if (joint.info.kind == GMC_JOINT_REVOLUTE || joint.info.kind == GMC_JOINT_CONTINUOUS) {
+        motion.setRotation(btQuaternion(joint.axis, values[j]));
       }
-      in_root[link] = in_root[joint_parent_[j]] * to_bullet(joint.parent_to_joint_origin_transform) * motion;
+      in_root[joint.info.child_link] = in_root[joint.info.parent_link] * joint.origin * motion;
     }
     const btTransform root_to_frame = in_root[frame_link_].inverse();
     for (btTransform &pose : in_root) pose = root_to_frame * pose;
@@ -312,6 +216,21 @@ class BoxGripper {
   }
 
  private:
+  struct Joint {
+    std::string name;
+    gmc_joint_info info;
+    btTransform origin;  // the joint frame in its parent link's frame
+    btVector3 axis;      // unit, in the joint frame
+  };
+
+  template <class Getter>
+  static std::string name_of(const gmc_gripper *gripper, size_t index, Getter getter, const char *what) {
+    char name[256];
+    size_t length = 0;
+    check(what, getter(gripper, index, name, sizeof name, &length));
+    return name;
+  }
+
   size_t link_index(const std::string &name) const {
     const auto found = std::find(links_.begin(), links_.end(), name);
     if (found == links_.end()) throw std::runtime_error("the gripper has no link `" + name + "`");
@@ -320,13 +239,14 @@ class BoxGripper {
 
   size_t joint_index(const std::string &name) const {
     for (size_t j = 0; j < joints_.size(); ++j) {
-      if (joints_[j]->name == name) return j;
+      if (joints_[j].name == name) return j;
     }
     throw std::runtime_error("the gripper has no joint `" + name + "`");
   }
 
   // Finger joints interpolated; mimic joints in no finger follow their leader; any other joint
-  // at 0 clamped into its limits (graspmc's rule).
+  // at 0 clamped into its limits (graspmc's rule; continuous and fixed joints have infinite
+  // limits).
   std::vector<double> joint_values(const std::vector<double> &closure) const {
     std::vector<double> values(joints_.size(), 0.0);
     std::vector<bool> driven(joints_.size(), false);
@@ -336,65 +256,22 @@ class BoxGripper {
       driven[finger_joints_[f]] = true;
     }
     for (size_t j = 0; j < joints_.size(); ++j) {
-      const auto &limits = joints_[j]->limits;
-      if (!driven[j] && limits && joints_[j]->type != urdf::Joint::CONTINUOUS) {
-        values[j] = std::min(std::max(0.0, limits->lower), limits->upper);
-      }
+      if (!driven[j]) values[j] = std::min(std::max(0.0, joints_[j].info.lower), joints_[j].info.upper);
     }
     // Mimic chains resolve in at most one pass per joint.
     for (size_t pass = 0; pass < joints_.size(); ++pass) {
       for (size_t j = 0; j < joints_.size(); ++j) {
-        const auto &mimic = joints_[j]->mimic;
-        if (driven[j] || !mimic) continue;
-        values[j] = mimic->multiplier * values[joint_index(mimic->joint_name)] + mimic->offset;
+        const gmc_joint_info &info = joints_[j].info;
+        if (driven[j] || info.mimic_leader < 0) continue;
+        values[j] = info.mimic_multiplier * values[static_cast<size_t>(info.mimic_leader)] + info.mimic_offset;
       }
     }
     return values;
   }
 
-  // The URDF as urdfdom reads it must be the gripper graspmc loaded, with the spec graspmc has.
-  void cross_check(const gmc_gripper *gripper) const {
-    size_t link_count = 0, joint_count = 0, finger_count = 0;
-    check("gmc_gripper_counts", gmc_gripper_counts(gripper, &link_count, &joint_count, &finger_count));
-    if (link_count != links_.size() || joint_count != joints_.size() || finger_count != spec_.fingers.size()) {
-      throw std::runtime_error("graspmc and urdfdom disagree on the gripper's link, joint or finger counts");
-    }
-    for (size_t j = 0; j < joint_count; ++j) {
-      char name[256];
-      size_t length = 0;
-      check("gmc_gripper_joint_name", gmc_gripper_joint_name(gripper, j, name, sizeof name, &length));
-      gmc_joint_info info;
-      check("gmc_gripper_joint", gmc_gripper_joint(gripper, j, &info));
-      const urdf::Joint &joint = *joints_[joint_index(name)];
-      const bool prismatic = joint.type == urdf::Joint::PRISMATIC;
-      if (prismatic != (info.kind == GMC_JOINT_PRISMATIC)) {
-        throw std::runtime_error(std::string("joint `") + name + "`: graspmc and urdfdom disagree on its kind");
-      }
-      if (prismatic && joint.limits &&
-          (std::abs(joint.limits->lower - info.lower) > 1e-12 || std::abs(joint.limits->upper - info.upper) > 1e-12)) {
-        throw std::runtime_error(std::string("joint `") + name + "`: graspmc and urdfdom disagree on its limits");
-      }
-      for (size_t f = 0; f < spec_.fingers.size(); ++f) {
-        const FingerSpec &finger = spec_.fingers[f];
-        if (finger.joint != name) continue;
-        if (info.kind != GMC_JOINT_PRISMATIC) {
-          throw std::runtime_error("finger joint `" + finger.joint + "` is not prismatic");
-        }
-        for (double value : {finger.open, finger.closed}) {
-          if (value < info.lower - 1e-12 || value > info.upper + 1e-12) {
-            throw std::runtime_error("finger joint `" + finger.joint + "`: open or closed value outside its limits");
-          }
-        }
-      }
-    }
-  }
-
   GripperSpec spec_;
-  urdf::ModelInterfaceSharedPtr model_;
   std::vector<std::string> links_;
-  std::vector<int> link_parent_joint_;  // -1 for the root
-  std::vector<urdf::JointConstSharedPtr> joints_;
-  std::vector<size_t> joint_parent_, joint_child_;
+  std::vector<Joint> joints_;
   std::vector<LinkBox> boxes_;
   std::vector<size_t> finger_joints_;
   size_t frame_link_ = 0;

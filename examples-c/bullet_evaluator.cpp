@@ -83,10 +83,10 @@ int run(int argc, char **argv) {
   gmc_bullet::check("gmc_evaluator_new_builtin", gmc_evaluator_new_builtin(gripper.get(), object.get(), nullptr, &builtin));
   std::unique_ptr<const gmc_evaluator, void (*)(const gmc_evaluator *)> builtin_owner(builtin, gmc_evaluator_free);
 
-  // The Bullet evaluator: the same mesh file, the gripper's boxes from its URDF. graspmc owns
-  // it once the callback evaluator exists (destroy deletes it).
-  auto bullet = std::make_unique<gmc_bullet::ContactEvaluator>(
-      gmc_bullet::load_mesh(mesh_path), gmc_bullet::BoxGripper(urdf, spec, gripper.get()));
+  // The Bullet evaluator on the object's triangles and the gripper's boxes, as graspmc loaded
+  // them. graspmc owns it once the callback evaluator exists (destroy deletes it).
+  auto bullet = std::make_unique<gmc_bullet::ContactEvaluator>(gmc_bullet::object_mesh(object.get()),
+                                                               gmc_bullet::BoxGripper(gripper.get(), spec));
   gmc_gws_params params;
   gmc_bullet::check("gmc_gws_params_default", gmc_gws_params_default(&params));
   std::copy(info.center_of_mass, info.center_of_mass + 3, params.torque_reference);

@@ -4,7 +4,7 @@
 # consumer project built against the installed package with find_package and pkg-config.
 #
 # On a fresh Debian machine with only the Rust toolchain it first installs what is missing
-# (apt-get as root, or through sudo), Bullet and urdfdom for the Bullet example included.
+# (apt-get as root, or through sudo), Bullet for the Bullet example included.
 set -euo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -25,8 +25,8 @@ if command -v dpkg-query >/dev/null; then
 else
   ldconfig -p 2>/dev/null | grep -q 'libclang-[0-9.]*\.so' || missing+=(libclang-dev)
 fi
-# The Bullet contact evaluator example: Bullet (bullet-float64.pc) and urdfdom.
-for package in libbullet-dev liburdfdom-dev; do
+# The Bullet contact evaluator example: Bullet (bullet-float64.pc).
+for package in libbullet-dev; do
   if command -v dpkg-query >/dev/null; then
     dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q 'ok installed' || missing+=("$package")
   fi
