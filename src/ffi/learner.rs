@@ -412,7 +412,7 @@ pub unsafe extern "C" fn gmc_learner_grasps(
                 })
                 .collect();
             // SAFETY: per the function's contract.
-            unsafe { write_items(&grasps, out, capacity, out_count) }
+            unsafe { write_items(grasps.into_iter(), out, capacity, out_count, "out", "grasps") }
         })
     })
 }
@@ -443,7 +443,7 @@ pub unsafe extern "C" fn gmc_learner_chain(
                 })
                 .collect();
             // SAFETY: per the function's contract.
-            unsafe { write_items(&chain, out, capacity, out_count) }
+            unsafe { write_items(chain.into_iter(), out, capacity, out_count, "out", "samples") }
         })
     })
 }
