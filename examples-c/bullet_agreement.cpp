@@ -38,16 +38,6 @@
 
 namespace {
 
-const char *status_name(uint32_t status) {
-  switch (status) {
-    case GMC_GRASP_VALID: return "valid";
-    case GMC_GRASP_COLLISION: return "collision";
-    case GMC_GRASP_NO_CONTACT: return "no contact";
-    case GMC_GRASP_NO_FORCE_CLOSURE: return "no force closure";
-    default: return "unknown";
-  }
-}
-
 // SplitMix64: a small seeded generator whose stream is the same on every platform (the
 // standard library's distributions are not).
 class Random {
@@ -287,12 +277,12 @@ int run(int argc, char **argv) {
       std::printf("  pose %zu (%s): position %.5f %.5f %.5f orientation %.5f %.5f %.5f %.5f\n", k, why, grasp.position[0],
                   grasp.position[1], grasp.position[2], grasp.orientation[0], grasp.orientation[1], grasp.orientation[2],
                   grasp.orientation[3]);
-      std::printf("    built-in: %s, epsilon %.6g, closures", status_name(parry.result.status), parry.result.quality);
+      std::printf("    built-in: %s, epsilon %.6g, closures", gmc_bullet::status_name(parry.result.status), parry.result.quality);
       for (size_t f = 0; f < spec.fingers.size(); ++f) {
         const double value = parry.joints.at(finger_joint_index[f]);
         std::printf(" %.6f", (value - spec.fingers[f].open) / (spec.fingers[f].closed - spec.fingers[f].open));
       }
-      std::printf("\n    Bullet:   %s, epsilon %.6g, closures", status_name(bullet_status), bt.result.quality);
+      std::printf("\n    Bullet:   %s, epsilon %.6g, closures", gmc_bullet::status_name(bullet_status), bt.result.quality);
       for (double closure : detail.closure) std::printf(" %.6f", closure);
       std::printf("\n");
       print_contacts("built-in", parry.contacts);
@@ -341,7 +331,7 @@ int run(int argc, char **argv) {
               sizeof(btScalar) == 8 ? "double" : "single");
   std::printf("statuses (rows built-in, columns Bullet: collision, no contact, no force closure, valid):\n");
   for (uint32_t s : {GMC_GRASP_COLLISION, GMC_GRASP_NO_CONTACT, GMC_GRASP_NO_FORCE_CLOSURE, GMC_GRASP_VALID}) {
-    std::printf("  %-17s %5zu %5zu %5zu %5zu\n", status_name(s), table[s][GMC_GRASP_COLLISION], table[s][GMC_GRASP_NO_CONTACT],
+    std::printf("  %-17s %5zu %5zu %5zu %5zu\n", gmc_bullet::status_name(s), table[s][GMC_GRASP_COLLISION], table[s][GMC_GRASP_NO_CONTACT],
                 table[s][GMC_GRASP_NO_FORCE_CLOSURE], table[s][GMC_GRASP_VALID]);
   }
   std::printf("quality failures (GMC_STATUS_NUMERICAL_ERROR, counted as not valid): built-in %zu, Bullet %zu\n",

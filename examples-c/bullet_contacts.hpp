@@ -66,6 +66,17 @@ struct Mesh {
 // ---------------------------------------------------------------------------------------------
 // Poses and small helpers
 
+/// The name of a GMC_GRASP_* verdict, for printing.
+inline const char *status_name(uint32_t status) {
+  switch (status) {
+    case GMC_GRASP_VALID: return "valid";
+    case GMC_GRASP_COLLISION: return "collision";
+    case GMC_GRASP_NO_CONTACT: return "no contact";
+    case GMC_GRASP_NO_FORCE_CLOSURE: return "no force closure";
+    default: return "unknown";
+  }
+}
+
 inline btTransform to_bullet(const gmc_pose &pose) {
   const double *q = pose.orientation;  // w x y z
   return btTransform(btQuaternion(q[1], q[2], q[3], q[0]),

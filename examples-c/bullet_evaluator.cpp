@@ -19,16 +19,6 @@
 
 namespace {
 
-const char *status_name(uint32_t status) {
-  switch (status) {
-    case GMC_GRASP_VALID: return "valid";
-    case GMC_GRASP_COLLISION: return "collision";
-    case GMC_GRASP_NO_CONTACT: return "no contact";
-    case GMC_GRASP_NO_FORCE_CLOSURE: return "no force closure";
-    default: return "unknown";
-  }
-}
-
 // The grasp whose gripper frame sits at `position` with its approach axis (+z) along
 // `approach` and its closing axis (+y) along `closing` (both unit, orthogonal; object frame).
 gmc_pose grasp_at(const btVector3 &position, const btVector3 &approach, const btVector3 &closing) {
@@ -131,7 +121,7 @@ int run(int argc, char **argv) {
       gmc_contact contacts[64];
       gmc_bullet::check("gmc_evaluator_evaluate",
                         gmc_evaluator_evaluate(evaluator, &example.grasp, &result, contacts, 64, nullptr, 0));
-      std::printf("%s %-16s epsilon %.6f, %zu contacts\n", name, status_name(result.status), result.quality,
+      std::printf("%s %-16s epsilon %.6f, %zu contacts\n", name, gmc_bullet::status_name(result.status), result.quality,
                   result.contact_count);
     }
   }

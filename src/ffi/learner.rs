@@ -397,23 +397,22 @@ pub unsafe extern "C" fn gmc_learner_grasps(
     capacity: usize,
     out_count: *mut usize,
 ) -> gmc_status {
+    // SAFETY: per the function's contract.
     ffi_guard!({
-        // SAFETY: per the function's contract.
-        let handle = unsafe { handle::borrow_mut(l, "l") }?;
-        handle.inner.with_mut("l", |learner| {
-            let grasps: Vec<gmc_learned_grasp> = learner
-                .grasps()
-                .iter()
-                .map(|grasp| gmc_learned_grasp {
-                    pose: grasp.pose.into(),
-                    quality: grasp.quality,
-                    visits: grasp.visits,
-                    first_iteration: grasp.first_iteration,
-                })
-                .collect();
-            // SAFETY: per the function's contract.
-            unsafe { write_items(grasps.into_iter(), out, capacity, out_count, "out", "grasps") }
-        })
+        unsafe {
+            copy_out(l, out, capacity, out_count, "grasps", |learner| {
+                learner
+                    .grasps()
+                    .iter()
+                    .map(|grasp| gmc_learned_grasp {
+                        pose: grasp.pose.into(),
+                        quality: grasp.quality,
+                        visits: grasp.visits,
+                        first_iteration: grasp.first_iteration,
+                    })
+                    .collect()
+            })
+        }
     })
 }
 
@@ -430,21 +429,41 @@ pub unsafe extern "C" fn gmc_learner_chain(
     capacity: usize,
     out_count: *mut usize,
 ) -> gmc_status {
+    // SAFETY: per the function's contract.
     ffi_guard!({
+        unsafe {
+            copy_out(l, out, capacity, out_count, "samples", |learner| {
+                learner
+                    .chain()
+                    .iter()
+                    .map(|sample| gmc_chain_sample {
+                        pose: sample.pose.into(),
+                        quality: sample.quality,
+                    })
+                    .collect()
+            })
+        }
+    })
+}
+
+/// Copies the C items `items` makes of a learner into the caller's array `out`.
+///
+/// # Safety
+/// As `gmc_learner_grasps`, with `out` valid for `capacity` items.
+unsafe fn copy_out<T>(
+    l: *mut gmc_learner,
+    out: *mut T,
+    capacity: usize,
+    out_count: *mut usize,
+    units: &str,
+    items: impl FnOnce(&Learner) -> Vec<T>,
+) -> Result<(), FfiError> {
+    // SAFETY: per the function's contract.
+    let handle = unsafe { handle::borrow_mut(l, "l") }?;
+    handle.inner.with_mut("l", |learner| {
+        let items = items(learner);
         // SAFETY: per the function's contract.
-        let handle = unsafe { handle::borrow_mut(l, "l") }?;
-        handle.inner.with_mut("l", |learner| {
-            let chain: Vec<gmc_chain_sample> = learner
-                .chain()
-                .iter()
-                .map(|sample| gmc_chain_sample {
-                    pose: sample.pose.into(),
-                    quality: sample.quality,
-                })
-                .collect();
-            // SAFETY: per the function's contract.
-            unsafe { write_items(chain.into_iter(), out, capacity, out_count, "out", "samples") }
-        })
+        unsafe { write_items(items.into_iter(), out, capacity, out_count, "out", units) }
     })
 }
 
