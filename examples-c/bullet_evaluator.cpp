@@ -125,6 +125,47 @@ int run(int argc, char **argv) {
                   result.contact_count);
     }
   }
+
+  // The learner on the Bullet evaluator: five demonstrations found with the built-in evaluator
+  // (and kept only where Bullet agrees they are valid), the weak bias, 300 iterations. Every
+  // grasp it learns is checked with the built-in evaluator too.
+  gmc_demonstration_options demo_options;
+  gmc_bullet::check("gmc_demonstration_options_default", gmc_demonstration_options_default(&demo_options));
+  demo_options.seed = 1;
+  gmc_demonstration demonstrations[5];
+  size_t found = 0;
+  gmc_bullet::check("gmc_demonstrate", gmc_demonstrate(builtin, object.get(), &demo_options, demonstrations, 5, &found));
+  std::vector<gmc_pose> demos;
+  for (size_t i = 0; i < found; ++i) {
+    gmc_grasp_result result;
+    gmc_bullet::check("gmc_evaluator_evaluate", gmc_evaluator_evaluate(bullet_evaluator, &demonstrations[i].pose,
+                                                                      &result, nullptr, 0, nullptr, 0));
+    if (result.status == GMC_GRASP_VALID) demos.push_back(demonstrations[i].pose);
+  }
+  if (demos.empty()) throw std::runtime_error("no demonstration is valid for the Bullet evaluator");
+  gmc_learner_options options;
+  gmc_bullet::check("gmc_learner_options_default", gmc_learner_options_default(&options));
+  options.bias = GMC_BIAS_WEAK;
+  gmc_learner *learner_handle = nullptr;
+  gmc_bullet::check("gmc_learner_new",
+                    gmc_learner_new(bullet_evaluator, demos.data(), demos.size(), &options, &learner_handle));
+  std::unique_ptr<gmc_learner, void (*)(gmc_learner *)> learner(learner_handle, gmc_learner_free);
+  gmc_bullet::check("gmc_learner_run", gmc_learner_run(learner.get(), 300, nullptr, nullptr));
+  size_t count = 0;
+  const gmc_status asked = gmc_learner_grasps(learner.get(), nullptr, 0, &count);
+  if (asked != GMC_STATUS_BUFFER_TOO_SMALL) throw std::runtime_error("the learner on Bullet learned no grasp");
+  std::vector<gmc_learned_grasp> grasps(count);
+  gmc_bullet::check("gmc_learner_grasps", gmc_learner_grasps(learner.get(), grasps.data(), count, &count));
+  size_t confirmed = 0;
+  for (const gmc_learned_grasp &grasp : grasps) {
+    gmc_grasp_result result;
+    gmc_bullet::check("gmc_evaluator_evaluate",
+                      gmc_evaluator_evaluate(builtin, &grasp.pose, &result, nullptr, 0, nullptr, 0));
+    confirmed += result.status == GMC_GRASP_VALID;
+  }
+  std::printf("learner on the Bullet evaluator: %zu demonstrations, %zu grasps in 300 iterations, "
+              "%zu of them valid for the built-in evaluator too\n",
+              demos.size(), count, confirmed);
   return 0;
 }
 

@@ -993,6 +993,10 @@ typedef struct gmc_learner_statistics {
    */
   uint64_t evaluations_no_force_closure;
   /**
+   * ... Qhull could not score the contacts (taken as invalid).
+   */
+  uint64_t evaluations_unscored;
+  /**
    * ... the evaluator failed.
    */
   uint64_t evaluations_failed;

@@ -174,6 +174,8 @@ pub struct gmc_learner_statistics {
     pub evaluations_no_contact: u64,
     /// ... contacts without force closure.
     pub evaluations_no_force_closure: u64,
+    /// ... Qhull could not score the contacts (taken as invalid).
+    pub evaluations_unscored: u64,
     /// ... the evaluator failed.
     pub evaluations_failed: u64,
     /// Seconds spent in `gmc_learner_new` (sketch excluded) and `gmc_learner_run`.
@@ -536,6 +538,7 @@ fn c_stats(stats: &LearnerStats) -> gmc_learner_statistics {
         evaluations_collision: stats.evaluations.collision,
         evaluations_no_contact: stats.evaluations.no_contact,
         evaluations_no_force_closure: stats.evaluations.no_force_closure,
+        evaluations_unscored: stats.evaluations.unscored,
         evaluations_failed: stats.evaluations.failed,
         elapsed_seconds: stats.sampler.elapsed.as_secs_f64(),
         evaluating_seconds: stats.evaluating_time.as_secs_f64(),

@@ -8,6 +8,7 @@ use std::time::{Duration, Instant};
 use super::LearnerError;
 use crate::evaluate::{EvaluateError, GraspEvaluator, GraspStatus};
 use crate::pose::Pose;
+use crate::quality::GwsError;
 use crate::sampler::{LogDensity, Phase, TargetError};
 
 /// How many evaluations ended with each verdict.
@@ -21,6 +22,9 @@ pub struct EvaluationCounts {
     pub no_contact: u64,
     /// Contacts without force closure (ε = 0).
     pub no_force_closure: u64,
+    /// Contacts whose quality Qhull could not compute (a precision failure on a
+    /// near-degenerate contact set): taken as invalid grasps, so the run goes on.
+    pub unscored: u64,
     /// Evaluations that failed (the run stopped there).
     pub failed: u64,
 }
@@ -28,7 +32,7 @@ pub struct EvaluationCounts {
 impl EvaluationCounts {
     /// Every evaluation counted.
     pub fn total(&self) -> u64 {
-        self.valid + self.collision + self.no_contact + self.no_force_closure + self.failed
+        self.valid + self.collision + self.no_contact + self.no_force_closure + self.unscored + self.failed
     }
 
     fn count(&mut self, status: GraspStatus) {
@@ -42,7 +46,9 @@ impl EvaluationCounts {
 }
 
 /// The grasp quality as a log density over poses, with the evaluator's verdicts counted and
-/// the time spent in it measured.
+/// the time spent in it measured. A grasp whose contacts Qhull cannot score (a precision
+/// failure) counts as invalid ([`EvaluationCounts::unscored`]); any other evaluator error stops
+/// the run.
 ///
 /// An evaluator error becomes [`TargetError::Failed`] for the sampler; the error itself is
 /// kept for whoever reports the failure.
@@ -153,6 +159,10 @@ impl LogDensity<Pose> for GraspDensity {
                     f64::NEG_INFINITY
                 })
             }
+            Err(EvaluateError::Quality(GwsError::Hull(_))) => {
+                counts.unscored += 1;
+                Ok(f64::NEG_INFINITY)
+            }
             Err(error) => {
                 counts.failed += 1;
                 let reason = error.to_string();
@@ -162,5 +172,59 @@ impl LogDensity<Pose> for GraspDensity {
         };
         self.counts.set(counts);
         result
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::evaluate::GraspEvaluation;
+    use nalgebra::Vector3;
+
+    /// Scores poses by their x coordinate: Qhull "fails" below 0, the callback fails above 1.
+    struct Scripted;
+
+    impl GraspEvaluator for Scripted {
+        fn evaluate(&self, grasp: &Pose) -> Result<GraspEvaluation, EvaluateError> {
+            let x = grasp.position().x;
+            if x < 0.0 {
+                Err(EvaluateError::Quality(GwsError::Hull(
+                    "qhull error code 4: QH6347".to_owned(),
+                )))
+            } else if x > 1.0 {
+                Err(EvaluateError::CallbackFailed(3))
+            } else {
+                Ok(GraspEvaluation::scored(x, Vec::new(), Vec::new()))
+            }
+        }
+    }
+
+    #[test]
+    fn an_unscorable_grasp_is_invalid_and_a_failing_evaluator_an_error() {
+        let density = GraspDensity::new(Arc::new(Scripted));
+        let at = |x: f64| Pose::from_translation(Vector3::new(x, 0.0, 0.0));
+        assert_eq!(density.log_density(&at(0.5)), Ok(0.5f64.ln()));
+        assert_eq!(density.log_density(&at(-1.0)), Ok(f64::NEG_INFINITY));
+        assert_eq!(density.log_density(&at(0.0)), Ok(f64::NEG_INFINITY));
+        let error = density.log_density(&at(2.0)).unwrap_err();
+        assert!(error.to_string().contains("returned 3"), "{error}");
+        let counts = density.counts();
+        assert_eq!(
+            (
+                counts.valid,
+                counts.unscored,
+                counts.no_force_closure,
+                counts.failed
+            ),
+            (1, 1, 1, 1)
+        );
+        assert_eq!(counts.total(), 4);
+        assert!(matches!(
+            density.failure().learner_error(&error, None, 0),
+            LearnerError::Evaluate {
+                error: EvaluateError::CallbackFailed(3),
+                ..
+            }
+        ));
     }
 }
