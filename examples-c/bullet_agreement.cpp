@@ -91,14 +91,7 @@ class PoseSampler {
     btPlaneSpace1(approach, p, q);
     const btVector3 closing = std::cos(roll) * p + std::sin(roll) * q;
     const btVector3 position = point + random.uniform(-0.01, 0.03) * approach;
-    const btVector3 x = closing.cross(approach);
-    const double matrix[16] = {x.x(), closing.x(), approach.x(), position.x(),  //
-                               x.y(), closing.y(), approach.y(), position.y(),  //
-                               x.z(), closing.z(), approach.z(), position.z(),  //
-                               0,     0,           0,            1};
-    gmc_pose pose;
-    gmc_bullet::check("gmc_pose_from_matrix", gmc_pose_from_matrix(matrix, &pose));
-    return pose;
+    return gmc_bullet::grasp_at(position, approach, closing);
   }
 
  private:

@@ -102,6 +102,20 @@ inline std::string graspmc_error(const char *what, gmc_status status) {
 inline void check(const char *what, gmc_status status) {
   if (status != GMC_STATUS_OK) throw std::runtime_error(graspmc_error(what, status));
 }
+
+/// The grasp whose gripper frame sits at `position` with its approach axis (+z) along
+/// `approach` and its closing axis (+y) along `closing` (both unit, orthogonal; object frame).
+inline gmc_pose grasp_at(const btVector3 &position, const btVector3 &approach, const btVector3 &closing) {
+  const btVector3 x = closing.cross(approach);
+  const double matrix[16] = {x.x(), closing.x(), approach.x(), position.x(),  //
+                             x.y(), closing.y(), approach.y(), position.y(),  //
+                             x.z(), closing.z(), approach.z(), position.z(),  //
+                             0,     0,           0,            1};
+  gmc_pose pose;
+  check("gmc_pose_from_matrix", gmc_pose_from_matrix(matrix, &pose));
+  return pose;
+}
+
 // The surface graspmc has for `object` (welded vertices, object frame, metres).
 inline Mesh object_mesh(const gmc_object *object) {
   size_t vertex_count = 0, triangle_count = 0;

@@ -19,19 +19,6 @@
 
 namespace {
 
-// The grasp whose gripper frame sits at `position` with its approach axis (+z) along
-// `approach` and its closing axis (+y) along `closing` (both unit, orthogonal; object frame).
-gmc_pose grasp_at(const btVector3 &position, const btVector3 &approach, const btVector3 &closing) {
-  const btVector3 x = closing.cross(approach);
-  const double matrix[16] = {x.x(), closing.x(), approach.x(), position.x(),  //
-                             x.y(), closing.y(), approach.y(), position.y(),  //
-                             x.z(), closing.z(), approach.z(), position.z(),  //
-                             0,     0,           0,            1};
-  gmc_pose pose;
-  gmc_bullet::check("gmc_pose_from_matrix", gmc_pose_from_matrix(matrix, &pose));
-  return pose;
-}
-
 struct Example {
   const char *what;
   gmc_pose grasp;
@@ -97,16 +84,16 @@ int run(int argc, char **argv) {
   const btVector3 centre = 0.5 * (low + high);
   const double half_x = 0.5 * (high.x() - low.x());
   const std::vector<Example> examples = {
-      {"side, body centre", grasp_at(btVector3(centre.x() + half_x - 0.02, centre.y(), low.z() + 0.4 * (high.z() - low.z())),
+      {"side, body centre", gmc_bullet::grasp_at(btVector3(centre.x() + half_x - 0.02, centre.y(), low.z() + 0.4 * (high.z() - low.z())),
                                      btVector3(-1, 0, 0), btVector3(0, 1, 0))},
       {"side, closing vertically",
-       grasp_at(btVector3(centre.x() + half_x - 0.01, centre.y(), low.z() + 0.4 * (high.z() - low.z())),
+       gmc_bullet::grasp_at(btVector3(centre.x() + half_x - 0.01, centre.y(), low.z() + 0.4 * (high.z() - low.z())),
                 btVector3(-1, 0, 0), btVector3(0, 0, 1))},
-      {"top, around the neck", grasp_at(btVector3(centre.x(), centre.y(), high.z() - 0.015), btVector3(0, 0, -1),
+      {"top, around the neck", gmc_bullet::grasp_at(btVector3(centre.x(), centre.y(), high.z() - 0.015), btVector3(0, 0, -1),
                                         btVector3(1, 0, 0))},
-      {"side, palm inside", grasp_at(btVector3(centre.x() - 0.02, centre.y(), centre.z()), btVector3(-1, 0, 0),
+      {"side, palm inside", gmc_bullet::grasp_at(btVector3(centre.x() - 0.02, centre.y(), centre.z()), btVector3(-1, 0, 0),
                                      btVector3(0, 1, 0))},
-      {"beside the object", grasp_at(btVector3(centre.x() + half_x + 0.2, centre.y(), centre.z()), btVector3(-1, 0, 0),
+      {"beside the object", gmc_bullet::grasp_at(btVector3(centre.x() + half_x + 0.2, centre.y(), centre.z()), btVector3(-1, 0, 0),
                                      btVector3(0, 1, 0))},
   };
 

@@ -64,6 +64,9 @@ fn parse_options() -> Result<Options, String> {
             unknown => return Err(format!("unknown option {unknown}")),
         }
     }
+    if options.iterations == 0 {
+        return Err("--iterations must be at least 1".to_owned());
+    }
     Ok(options)
 }
 

@@ -116,7 +116,7 @@ echo "$bullet_run"
 grep -qE "^learner on the Bullet evaluator: [1-5] demonstrations, [1-9][0-9]* grasps in 300 iterations" <<<"$bullet_run" \
   || { echo "error: the learner did not learn grasps on the Bullet evaluator" >&2; exit 1; }
 # bullet_agreement (the two evaluators on 1000 seeded poses, >= 97 % agreement required) is
-# built but not run here: it measures 96.9 % valid/invalid and 92.5 % contacts within 1 mm,
-# below its thresholds, until the built-in evaluator's normals on edge contacts are settled.
+# built but not run here: it measures 97.0 % valid/invalid but 96.3 % contacts within 1 mm,
+# below its threshold, until the built-in evaluator's normals on edge contacts are settled.
 
 step "done: every step passed in $((SECONDS - started)) s"
