@@ -1449,7 +1449,8 @@ GMC_MUST_USE gmc_status gmc_gripper_new_bundled(const struct gmc_gripper **out);
  * called twice for one handle.
  *
  * # Safety
- * `gripper` is NULL or a handle from `gmc_gripper_load_urdf` not freed before.
+ * `gripper` is NULL or a handle from `gmc_gripper_load_urdf` or `gmc_gripper_new_bundled`
+ * not freed before.
  */
 void gmc_gripper_free(const struct gmc_gripper *gripper);
 
@@ -1775,8 +1776,8 @@ gmc_status gmc_object_from_triangles(const double *vertices,
  * called twice for one handle.
  *
  * # Safety
- * `object` is NULL or a handle from `gmc_object_load_mesh` or `gmc_object_from_triangles`
- * not freed before.
+ * `object` is NULL or a handle from `gmc_object_load_mesh`, `gmc_object_from_triangles` or
+ * `gmc_object_new_bundled` not freed before.
  */
 void gmc_object_free(const struct gmc_object *object);
 

@@ -356,7 +356,8 @@ pub unsafe extern "C" fn gmc_gripper_new_bundled(out: *mut *const gmc_gripper) -
 /// called twice for one handle.
 ///
 /// # Safety
-/// `gripper` is NULL or a handle from `gmc_gripper_load_urdf` not freed before.
+/// `gripper` is NULL or a handle from `gmc_gripper_load_urdf` or `gmc_gripper_new_bundled`
+/// not freed before.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn gmc_gripper_free(gripper: *const gmc_gripper) {
     // SAFETY: per the contract.

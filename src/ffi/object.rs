@@ -232,8 +232,8 @@ pub unsafe extern "C" fn gmc_object_from_triangles(
 /// called twice for one handle.
 ///
 /// # Safety
-/// `object` is NULL or a handle from `gmc_object_load_mesh` or `gmc_object_from_triangles`
-/// not freed before.
+/// `object` is NULL or a handle from `gmc_object_load_mesh`, `gmc_object_from_triangles` or
+/// `gmc_object_new_bundled` not freed before.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn gmc_object_free(object: *const gmc_object) {
     // SAFETY: per the contract.
