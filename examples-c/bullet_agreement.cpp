@@ -189,13 +189,10 @@ int run(int argc, char **argv) {
   spec.frame_link = "tcp";
   spec.fingers = {{"left_joint", 0.05, 0.0}, {"right_joint", 0.05, 0.0}};
 
-  std::unique_ptr<const gmc_gripper, void (*)(const gmc_gripper *)> gripper(
-      gmc_bullet::load_graspmc_gripper(urdf, spec), gmc_gripper_free);
-  const gmc_object *object_handle = nullptr;
-  gmc_bullet::check("gmc_object_load_mesh", gmc_object_load_mesh(mesh_path.c_str(), nullptr, &object_handle));
-  std::unique_ptr<const gmc_object, void (*)(const gmc_object *)> object(object_handle, gmc_object_free);
-  gmc_object_info info;
-  gmc_bullet::check("gmc_object_properties", gmc_object_properties(object.get(), &info));
+  const gmc_bullet::Scene scene = gmc_bullet::load_scene(urdf, spec, mesh_path);
+  const auto &gripper = scene.gripper;
+  const auto &object = scene.object;
+  const gmc_object_info &info = scene.info;
 
   // The surface graspmc has, for Bullet and for drawing poses.
   const gmc_bullet::Mesh mesh = gmc_bullet::object_mesh(object.get());

@@ -164,6 +164,24 @@ inline const gmc_gripper *load_graspmc_gripper(const std::string &urdf_path, con
   return gripper;
 }
 
+// The gripper and object as graspmc loads them, owned, with the object's properties (its centre
+// of mass and ρ are the torque reference and scale of the quality).
+struct Scene {
+  std::unique_ptr<const gmc_gripper, void (*)(const gmc_gripper *)> gripper;
+  std::unique_ptr<const gmc_object, void (*)(const gmc_object *)> object;
+  gmc_object_info info;
+};
+
+// Loads the gripper `urdf_path` with `spec` and the object mesh `mesh_path`.
+inline Scene load_scene(const std::string &urdf_path, const GripperSpec &spec, const std::string &mesh_path) {
+  Scene scene{{load_graspmc_gripper(urdf_path, spec), gmc_gripper_free}, {nullptr, gmc_object_free}, {}};
+  const gmc_object *object = nullptr;
+  check("gmc_object_load_mesh", gmc_object_load_mesh(mesh_path.c_str(), nullptr, &object));
+  scene.object.reset(object);
+  check("gmc_object_properties", gmc_object_properties(object, &scene.info));
+  return scene;
+}
+
 // A collision box of a link: its pose in the link frame and its half extents.
 struct LinkBox {
   size_t link;

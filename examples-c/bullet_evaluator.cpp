@@ -46,15 +46,11 @@ int run(int argc, char **argv) {
     return 2;
   }
 
-  // The gripper and object as graspmc loads them; the object's centre of mass and ρ are the
-  // torque reference and scale of the quality, for both evaluators.
-  std::unique_ptr<const gmc_gripper, void (*)(const gmc_gripper *)> gripper(
-      gmc_bullet::load_graspmc_gripper(urdf, spec), gmc_gripper_free);
-  const gmc_object *object_handle = nullptr;
-  gmc_bullet::check("gmc_object_load_mesh", gmc_object_load_mesh(mesh_path.c_str(), nullptr, &object_handle));
-  std::unique_ptr<const gmc_object, void (*)(const gmc_object *)> object(object_handle, gmc_object_free);
-  gmc_object_info info;
-  gmc_bullet::check("gmc_object_properties", gmc_object_properties(object.get(), &info));
+  // The gripper and object as graspmc loads them, for both evaluators.
+  const gmc_bullet::Scene scene = gmc_bullet::load_scene(urdf, spec, mesh_path);
+  const auto &gripper = scene.gripper;
+  const auto &object = scene.object;
+  const gmc_object_info &info = scene.info;
 
   const gmc_evaluator *builtin = nullptr;
   gmc_bullet::check("gmc_evaluator_new_builtin", gmc_evaluator_new_builtin(gripper.get(), object.get(), nullptr, &builtin));
