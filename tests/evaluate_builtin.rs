@@ -94,6 +94,33 @@ fn box_fingers_touch_a_cube_where_geometry_puts_them() {
 }
 
 #[test]
+fn a_pad_on_a_mesh_vertex_pushes_along_its_own_normal() {
+    // The box gripper on the faceted bottle of examples-c (32 facets round, rings every 1 cm),
+    // at a pose (from examples-c/bullet_agreement, seed 1) where the +y finger's pad rests on the
+    // ring vertex (0, 0.03, 0.05). The mesh has no normal there: the pad pushes along its own,
+    // the gripper's −y axis, not along a normal of one of the six triangles meeting there.
+    let bottle = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples-c/data/bottle.obj");
+    let object = Arc::new(GraspObject::load(&bottle, &ObjectOptions::default()).unwrap());
+    let orientation =
+        UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(0.69826, -0.02375, -0.70692, 0.11012));
+    let grasp = Pose::new(Vector3::new(0.02351, 0.00958, 0.06389), orientation);
+    let result = evaluator(object).evaluate(&grasp).unwrap();
+    let vertex = Vector3::new(0.0, 0.03, 0.05);
+    let at_vertex: Vec<_> = result
+        .contacts
+        .iter()
+        .filter(|contact| (contact.point - vertex).norm() < 1e-6) // the mesh is single precision
+        .collect();
+    assert_eq!(at_vertex.len(), 1, "{:?}", result.contacts);
+    let pad_normal = -(orientation * Vector3::y());
+    assert!(
+        (at_vertex[0].normal - pad_normal).norm() < 1e-9,
+        "{:?} vs {pad_normal:?}",
+        at_vertex[0]
+    );
+}
+
+#[test]
 fn collisions_and_misses_are_told_apart() {
     let evaluator = evaluator(cube(0.04, &Pose::identity()));
     // Lowered by 3 cm, the palm (z from −5.5 to −3.5 cm below the TCP) cuts into the cube.

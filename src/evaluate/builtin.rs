@@ -6,7 +6,9 @@
 //! to its exact time of impact (the object stays put, as in GraspIt!'s autoGrasp and Dex-Net's
 //! jaws). A finger that closes fully without touching, or fewer than two contacts in all,
 //! gives [`GraspStatus::NoContact`]. The contacts of each finger (parry contact manifolds
-//! within the contact prediction) are reduced to a few representative points and go to
+//! within the contact prediction; a finger face resting on an edge or vertex of the mesh
+//! pushes along the face's own normal, since the mesh has none there) are reduced to a few
+//! representative points and go to
 //! [`quality::evaluate`](crate::quality::evaluate) with the object's centre of mass as torque
 //! reference and its ρ as torque scale; ε = 0 gives [`GraspStatus::NoForceClosure`].
 

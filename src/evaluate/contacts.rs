@@ -7,8 +7,11 @@
 //! off its principal axis. They span the patch, so the torques they can resist are kept.
 
 use nalgebra::{Matrix2, Vector2, Vector3};
-use parry3d_f64::query::{ContactManifold, DefaultQueryDispatcher, PersistentQueryDispatcher};
-use parry3d_f64::shape::Shape;
+use parry3d_f64::math::Vector;
+use parry3d_f64::query::{
+    ContactManifold, DefaultQueryDispatcher, PersistentQueryDispatcher, TrackedContact,
+};
+use parry3d_f64::shape::{FeatureId, Shape};
 
 use super::EvaluateError;
 use crate::geometry::{from_parry_vector, to_parry_pose};
@@ -40,17 +43,42 @@ pub(crate) fn touching_points(
         .map_err(|unsupported| EvaluateError::Geometry(format!("{unsupported:?}")))?;
     for manifold in &manifolds {
         // local_n1 is the shape's outward normal: the direction the finger pushes.
-        let normal = from_parry_vector(shape_pose.rotation * manifold.local_n1);
-        let Some(normal) = normal.try_normalize(1e-12) else {
+        let Some(manifold_normal) = manifold.local_n1.try_normalize() else {
             continue;
         };
         for point in manifold.points.iter().filter(|point| point.dist <= prediction) {
             let subshape = manifold.subshape_poses.as_ref().and_then(|poses| poses.pos2);
             let local = subshape.map_or(point.local_p2, |p| p.transform_point(point.local_p2));
-            out.push(Contact::new(from_parry_vector(local), normal));
+            let normal = finger_face_normal(shape, point).unwrap_or(manifold_normal);
+            out.push(Contact::new(
+                from_parry_vector(local),
+                from_parry_vector(shape_pose.rotation * normal),
+            ));
         }
     }
     Ok(())
+}
+
+/// The finger's own outward normal (shape frame) at a contact where a face of the finger
+/// touches an edge or a vertex of the mesh, if the shape can tell it.
+///
+/// A mesh has no normal on its edges and vertices: a flat pad resting on a convex edge (a
+/// faceted cylinder's side, a box's rim) pushes along the pad's normal, whereas each triangle
+/// meeting there reports its own face normal (up to one per triangle for a single pad point).
+/// Where the mesh touches with a face, that face's normal (the manifold's) stands.
+fn finger_face_normal(shape: &dyn Shape, point: &TrackedContact<()>) -> Option<Vector> {
+    if !point.fid1.is_face() || point.fid2.is_face() {
+        return None;
+    }
+    // The manifold's feature ids follow the clipping's numbering, not the shape's own: ask the
+    // shape which of its faces the point is on.
+    let (_, feature) = shape.project_local_point_and_get_feature(point.local_p1);
+    if !matches!(feature, FeatureId::Face(_)) {
+        return None;
+    }
+    shape
+        .feature_normal_at_point(0, feature, point.local_p1)
+        .and_then(|normal| normal.try_normalize())
 }
 
 /// Points closer than this (metres) are one contact: neighbouring triangles of a mesh report
