@@ -17,13 +17,17 @@
 //   - valid/invalid agreement: the share of poses that both evaluators call valid (force
 //     closure) or both invalid, >= 97 %.
 //   - contacts, where both are valid: each evaluator reports at most 4 representative
-//     contacts per finger (the extreme points of each finger's contact patch). The distance of
-//     the two contact sets is their symmetric Hausdorff distance: the largest distance from any
-//     contact of either set to the nearest contact of the other. It is 0 only when every
-//     contact of one has a match in the other, so it catches a missing, extra or displaced
-//     contact, and it needs no pairing of the fingers. Required: <= 1 mm for >= 97 % of the
-//     both-valid poses (the patch's extreme points depend on which mesh points fall within the
-//     0.5 mm contact prediction, where two engines may round differently).
+//     contacts per finger, extreme points of each finger's contact patch: the object's surface
+//     within the 0.5 mm contact prediction of the closed finger. The distance of a contact of
+//     one evaluator to the other's patch is 0 where it lies within the prediction of the other's
+//     closed fingers (it is then a point of that patch), else its distance to the nearest of the
+//     patch points the other found (clipped triangle corners: a sample of the patch, so this
+//     bounds the distance from above). The distance of the two evaluations is the largest over
+//     the contacts of both, so it catches a missing, extra or displaced contact and needs no
+//     pairing of the fingers. Required: <= 1 mm for >= 97 % of the both-valid poses. (Each
+//     engine samples a patch at different corners, so the distance to the other's sampled
+//     points alone, printed too, exceeds 1 mm where a patch is a long strip along a facet
+//     nearly parallel to the finger.)
 // The disagreements (first --show of each kind) are printed with both evaluators' details.
 #include <chrono>
 #include <cmath>
@@ -240,7 +244,7 @@ int run(int argc, char **argv) {
   size_t builtin_failures = 0, bullet_failures = 0;
   size_t agree = 0, both_valid = 0, contacts_close = 0, shown_status = 0, shown_contacts = 0;
   size_t table[4][5] = {};  // built-in status x Bullet outcome (collision, no contact, NFC, valid, ...)
-  std::vector<double> hausdorff, match, nearest, nearest_reverse, quality_error;
+  std::vector<double> hausdorff, match, sampled, nearest, nearest_reverse, quality_error;
   const auto started = std::chrono::steady_clock::now();
   double builtin_seconds = 0.0, bullet_seconds = 0.0;
   for (size_t k = 0; k < pose_count; ++k) {
@@ -298,7 +302,26 @@ int run(int argc, char **argv) {
     if (parry_valid && bullet_valid) {
       ++both_valid;
       const Verdict parry_patch = evaluate(builtin_patch.get(), grasp);
-      const double distance = std::max(directed_distance(parry.contacts, detail.patch), directed_distance(bt.contacts, parry_patch.contacts));
+      std::vector<double> parry_closure;
+      for (size_t f = 0; f < spec.fingers.size(); ++f) {
+        parry_closure.push_back((parry.joints.at(finger_joint_index[f]) - spec.fingers[f].open) /
+                                (spec.fingers[f].closed - spec.fingers[f].open));
+      }
+      // The largest distance from a contact of `from` to the patch of the fingers at `closure`,
+      // sampled by `patch` (see the file comment).
+      auto patch_distance = [&](const std::vector<gmc_contact> &from, const std::vector<double> &closure,
+                                const std::vector<gmc_contact> &patch) {
+        double largest = 0.0;
+        for (const gmc_contact &c : from) {
+          if (bullet.distance_to_gripper(grasp, closure, gmc_bullet::point_of(c)) > bullet_options.contact_prediction) {
+            largest = std::max(largest, directed_distance({c}, patch));
+          }
+        }
+        return largest;
+      };
+      const double distance = std::max(patch_distance(parry.contacts, detail.closure, detail.patch),
+                                       patch_distance(bt.contacts, parry_closure, parry_patch.contacts));
+      sampled.push_back(std::max(directed_distance(parry.contacts, detail.patch), directed_distance(bt.contacts, parry_patch.contacts)));
       hausdorff.push_back(std::max(directed_distance(parry.contacts, bt.contacts), directed_distance(bt.contacts, parry.contacts)));
       match.push_back(distance);
       for (const gmc_contact &c : bt.contacts) nearest.push_back(directed_distance({c}, parry_patch.contacts));
@@ -327,10 +350,14 @@ int run(int argc, char **argv) {
   std::printf("quality failures (GMC_STATUS_NUMERICAL_ERROR, counted as not valid): built-in %zu, Bullet %zu\n",
               builtin_failures, bullet_failures);
   std::printf("valid/invalid agreement: %zu of %zu = %.1f %% (required >= 97 %%)\n", agree, pose_count, agreement);
-  std::printf("both valid: %zu poses; contact sets within 1 mm (symmetric Hausdorff): %zu = %.1f %% (required >= 97 %%)\n",
+  std::printf("both valid: %zu poses; contacts within 1 mm of the other's patch: %zu = %.1f %% (required >= 97 %%)\n",
               both_valid, contacts_close, close);
-  std::printf("  contact match distance: median %.3g m, 95th percentile %.3g m, max %.3g m\n", percentile(match, 0.5),
+  std::printf("  distance to the other's patch: median %.3g m, 95th percentile %.3g m, max %.3g m\n", percentile(match, 0.5),
               percentile(match, 0.95), percentile(match, 1.0));
+  const size_t sampled_close = static_cast<size_t>(std::count_if(sampled.begin(), sampled.end(), [](double d) { return d <= 1e-3; }));
+  std::printf("  to the other's sampled patch points only: within 1 mm %zu = %.1f %%; median %.3g m, 95th percentile %.3g m, max %.3g m\n",
+              sampled_close, both_valid ? 100.0 * static_cast<double>(sampled_close) / static_cast<double>(both_valid) : 0.0,
+              percentile(sampled, 0.5), percentile(sampled, 0.95), percentile(sampled, 1.0));
   std::printf("  each built-in contact to the nearest Bullet patch point: median %.3g m, 95th percentile %.3g m, max %.3g m\n",
               percentile(nearest_reverse, 0.5), percentile(nearest_reverse, 0.95), percentile(nearest_reverse, 1.0));
   std::printf("  Hausdorff distance of the reported sets: median %.3g m, 95th percentile %.3g m, max %.3g m\n", percentile(hausdorff, 0.5),

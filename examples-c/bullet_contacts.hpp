@@ -20,8 +20,10 @@
 //      impact is refined by conservative advancement on Bullet's closest-point queries to
 //      `impact_tolerance`. A finger that closes fully without touching → NoContact.
 //   3. At its impact, the contact points of each finger: for each triangle Bullet finds within
-//      `contact_prediction` (contactTest; GJK closest point and normal), that point plus the
-//      corners of the triangle clipped to the finger face pushing along the normal, when within
+//      `contact_prediction` (contactTest; GJK closest point and normal), that point; for each
+//      triangle near the box (the mesh's bounding volume hierarchy: contactTest misses some
+//      within the prediction), the corners of the triangle clipped to the finger face pushing
+//      along Bullet's normal (or the triangle's own, where Bullet reported none), when within
 //      the prediction; reduced to at most `contacts_per_finger` extreme points of the patch, by
 //      the rule graspmc's built-in evaluator uses. A finger without contact points → NoContact.
 //      (Bullet's own clipping, Options::clip_faces, is 40 times slower and in 3.24 drops
@@ -40,6 +42,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <set>
 #include <stdexcept>
@@ -507,12 +510,21 @@ class ContactEvaluator {
       std::vector<gmc_contact> patch;
       for (const Motion &motion : motions) {
         place(motion, impact);
+        // Bullet's closest point and normal for each triangle it reports within the prediction.
+        std::map<int, btVector3> reported;
         gather(motion.box, options_.contact_prediction,
                [&](double distance, const btVector3 &point, const btVector3 &inward, int triangle) {
                  if (distance > options_.contact_prediction) return;
-                 patch.push_back(make_contact(point, inward));  // Bullet's closest point
-                 clipped_patch(motion.box, triangle, inward, patch);
+                 patch.push_back(make_contact(point, inward));
+                 reported.emplace(triangle, inward);
                });
+        // contactTest leaves out some triangles within the prediction (in Bullet 3.24, faces
+        // beside a convex edge the box rests on), so every triangle near the box is clipped;
+        // one Bullet did not report pushes along its own inward face normal.
+        for (const int triangle : triangles_near(motion.box, options_.contact_prediction)) {
+          const auto found = reported.find(triangle);
+          clipped_patch(motion.box, triangle, found != reported.end() ? found->second : inward_normal(triangle), patch);
+        }
       }
       if (patch.empty()) {
         result.outcome = Outcome::NoContact;
@@ -625,6 +637,33 @@ class ContactEvaluator {
     world_.contactTest(box_objects_[b].get(), collector);
   }
 
+  // The object's triangles whose bounding boxes meet that of box `b` (at its current pose)
+  // grown by `margin`, from the mesh's bounding volume hierarchy.
+  std::vector<int> triangles_near(size_t b, double margin) const {
+    struct Collector : btTriangleCallback {
+      std::vector<int> found;
+      void processTriangle(btVector3 *, int, int triangle) override { found.push_back(triangle); }
+    } collector;
+    btVector3 low, high;
+    box_shapes_[b]->getAabb(box_objects_[b]->getWorldTransform(), low, high);
+    const btVector3 grow(margin, margin, margin);
+    object_shape_->processAllTriangles(&collector, low - grow, high + grow);
+    return collector.found;
+  }
+
+  // Corner `corner` of triangle `triangle` of the object.
+  btVector3 corner_of(int triangle, int corner) const {
+    const size_t i = static_cast<size_t>(indices_[3 * static_cast<size_t>(triangle) + corner]);
+    return btVector3(vertices_[3 * i], vertices_[3 * i + 1], vertices_[3 * i + 2]);
+  }
+
+  // The unit normal of triangle `triangle` pointing into the object (its corners run
+  // counter-clockwise seen from outside).
+  btVector3 inward_normal(int triangle) const {
+    const btVector3 a = corner_of(triangle, 0);
+    return -(corner_of(triangle, 1) - a).cross(corner_of(triangle, 2) - a).normalized();
+  }
+
   // The distance from `point` (object frame) to box `b` at its current pose.
   double box_distance(size_t b, const btVector3 &point) const {
     const btVector3 local = box_objects_[b]->getWorldTransform().invXform(point);
@@ -647,10 +686,7 @@ class ContactEvaluator {
     const int normal_axis = local_inward.closestAxis();
     const int u = (normal_axis + 1) % 3, v = (normal_axis + 2) % 3;
     std::vector<btVector3> polygon;
-    for (int corner = 0; corner < 3; ++corner) {
-      const size_t i = static_cast<size_t>(indices_[3 * static_cast<size_t>(triangle) + corner]);
-      polygon.push_back(pose.invXform(btVector3(vertices_[3 * i], vertices_[3 * i + 1], vertices_[3 * i + 2])));
-    }
+    for (int corner = 0; corner < 3; ++corner) polygon.push_back(pose.invXform(corner_of(triangle, corner)));
     // Sutherland–Hodgman against |x_u| <= half_u and |x_v| <= half_v.
     for (const auto &[axis, sign] : {std::make_pair(u, 1.0), std::make_pair(u, -1.0), std::make_pair(v, 1.0),
                                      std::make_pair(v, -1.0)}) {

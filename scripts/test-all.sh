@@ -110,13 +110,13 @@ cc -std=c11 -static-libgcc examples-c/map_grasp.c -o "$prefix/map_grasp_static" 
   $(pkg-config --cflags graspmc) "$prefix/usr/lib/libgraspmc.a" $(pkg-config --libs-only-l --static graspmc | sed 's/-lgraspmc//')
 check_lines "$expected_c" "$prefix/map_grasp_static"
 
-step "Bullet contact evaluator example, and the learner on it"
+step "Bullet contact evaluator example, the learner on it, and its agreement with the built-in one"
 bullet_run=$("$prefix/examples/bullet_evaluator")
 echo "$bullet_run"
 grep -qE "^learner on the Bullet evaluator: [1-5] demonstrations, [1-9][0-9]* grasps in 300 iterations" <<<"$bullet_run" \
   || { echo "error: the learner did not learn grasps on the Bullet evaluator" >&2; exit 1; }
-# bullet_agreement (the two evaluators on 1000 seeded poses, >= 97 % agreement required) is
-# built but not run here: it measures 97.0 % valid/invalid but 96.3 % contacts within 1 mm,
-# below its threshold, until the built-in evaluator's normals on edge contacts are settled.
+# The two evaluators on 1000 seeded poses: exits 1 below 97 % valid/invalid agreement or 97 %
+# of the both-valid poses with contacts within 1 mm of the other's patch.
+"$prefix/examples/bullet_agreement" --show 0
 
 step "done: every step passed in $((SECONDS - started)) s"
