@@ -75,18 +75,35 @@ impl BuiltinEvaluator {
         options.gws.validate()?;
         let positive = |value: f64| value.is_finite() && value > 0.0;
         let non_negative = |value: f64| value.is_finite() && value >= 0.0;
-        let in_range = non_negative(options.contact_prediction)
-            && options.contacts_per_finger > 0
-            && positive(options.closing_step)
-            && positive(options.closing_tolerance);
-        if !in_range {
-            return Err(EvaluateError::InvalidOptions(format!(
-                "out of range: prediction {} >= 0, contacts per finger {} >= 1, closing step {} > 0, tolerance {} > 0",
+        let checks = [
+            (
+                "contact_prediction",
                 options.contact_prediction,
-                options.contacts_per_finger,
+                ">= 0",
+                non_negative(options.contact_prediction),
+            ),
+            (
+                "closing_step",
                 options.closing_step,
-                options.closing_tolerance
+                "> 0",
+                positive(options.closing_step),
+            ),
+            (
+                "closing_tolerance",
+                options.closing_tolerance,
+                "> 0",
+                positive(options.closing_tolerance),
+            ),
+        ];
+        if let Some((name, value, domain, _)) = checks.iter().find(|check| !check.3) {
+            return Err(EvaluateError::InvalidOptions(format!(
+                "{name} is {value}; it must be finite and {domain}"
             )));
+        }
+        if options.contacts_per_finger == 0 {
+            return Err(EvaluateError::InvalidOptions(
+                "contacts_per_finger is 0; it must be at least 1".into(),
+            ));
         }
         Ok(BuiltinEvaluator {
             gripper,

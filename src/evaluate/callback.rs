@@ -68,6 +68,19 @@ where
     fn evaluate(&self, grasp: &Pose) -> Result<GraspEvaluation, EvaluateError> {
         let mut contacts = Vec::new();
         serialised(&self.contacts_of, |contacts_of| contacts_of(grasp, &mut contacts))?;
+        // Checked before the count, so that a lone bad contact is not taken for "no contact".
+        let finite = |contact: &Contact| {
+            contact
+                .point
+                .iter()
+                .chain(contact.normal.iter())
+                .all(|v| v.is_finite())
+        };
+        if let Some(index) = contacts.iter().position(|contact| !finite(contact)) {
+            return Err(EvaluateError::CallbackInvalid(format!(
+                "returned unusable contacts: contact {index} has a NaN or infinite coordinate"
+            )));
+        }
         if contacts.len() < 2 {
             return Ok(GraspEvaluation {
                 contacts,

@@ -153,6 +153,61 @@ fn approach_directions(normal: &Vector3<f64>, options: &DemonstrationOptions) ->
     directions
 }
 
+/// The most grasp poses [`demonstrate`] tries per surface point: directions × rolls × depths.
+pub const MAX_POSES_PER_SURFACE_POINT: u64 = 1 << 20;
+
+impl DemonstrationOptions {
+    /// Why these options cannot be searched, naming the first field out of its domain.
+    fn check(&self) -> Result<(), String> {
+        let (near, far) = self.depth_range;
+        let finite = [
+            ("depth_range (min_depth)", near),
+            ("depth_range (max_depth)", far),
+            ("max_tilt", self.max_tilt),
+            ("min_separation", self.min_separation),
+        ];
+        if let Some((name, value)) = finite.iter().find(|(_, value)| !value.is_finite()) {
+            return Err(format!("{name} is {value}; it must be finite"));
+        }
+        if self.min_separation < 0.0 {
+            return Err(format!(
+                "min_separation is {}; it must be >= 0",
+                self.min_separation
+            ));
+        }
+        let positive = [
+            ("count", self.count),
+            ("rolls", self.rolls),
+            ("depth_steps", self.depth_steps),
+            (
+                "ring_directions (with tilt rings)",
+                if self.tilt_rings > 0 {
+                    self.ring_directions
+                } else {
+                    1
+                },
+            ),
+        ];
+        if let Some((name, _)) = positive.iter().find(|(_, value)| *value == 0) {
+            return Err(format!("{name} is 0; it must be at least 1"));
+        }
+        let directions = (self.tilt_rings as u64)
+            .saturating_mul(self.ring_directions as u64)
+            .saturating_add(1);
+        let poses = directions
+            .saturating_mul(self.rolls as u64)
+            .saturating_mul(self.depth_steps as u64);
+        if poses > MAX_POSES_PER_SURFACE_POINT {
+            return Err(format!(
+                "(1 + tilt_rings {} × ring_directions {}) × rolls {} × depth_steps {} = {poses} poses per surface \
+                 point, more than the {MAX_POSES_PER_SURFACE_POINT} graspmc tries",
+                self.tilt_rings, self.ring_directions, self.rolls, self.depth_steps
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// Finds `options.count` demonstrations of `object` with `evaluator` (see the module docs).
 ///
 /// Deterministic for a given `rng` state. Fails with [`DemonstrationError::TooFew`], carrying
@@ -163,22 +218,8 @@ pub fn demonstrate(
     options: &DemonstrationOptions,
     rng: &mut (impl RngExt + ?Sized),
 ) -> Result<Vec<Demonstration>, DemonstrationError> {
+    options.check().map_err(DemonstrationError::InvalidOptions)?;
     let (near, far) = options.depth_range;
-    if options.count == 0
-        || options.rolls == 0
-        || options.depth_steps == 0
-        || (options.tilt_rings > 0 && options.ring_directions == 0)
-        || ![near, far, options.max_tilt, options.min_separation]
-            .iter()
-            .all(|v| v.is_finite())
-        || options.min_separation < 0.0
-    {
-        return Err(DemonstrationError::InvalidOptions(
-            "count, rolls, depth steps and (with tilt rings) ring directions must be positive; depths, \
-             tilt and separation finite, separation non-negative"
-                .into(),
-        ));
-    }
     let depths: Vec<f64> = (0..options.depth_steps)
         .map(|k| {
             if options.depth_steps == 1 {
@@ -199,7 +240,8 @@ pub fn demonstrate(
             running
         })
         .collect();
-    let mut found: Vec<Demonstration> = Vec::with_capacity(options.count);
+    // Not reserved by `count`: a caller may ask for more than the surface points can give.
+    let mut found: Vec<Demonstration> = Vec::new();
     for _ in 0..options.max_surface_points {
         let (point, normal) = surface_point(object, &cumulative_area, rng);
         if found

@@ -620,7 +620,8 @@ unsafe fn learner_options(raw: &gmc_learner_options, count: usize) -> Result<Lea
         },
         translation_weight: raw.translation_weight,
         kernel_length_unit: raw.kernel_length_unit,
-        kernel_width: (raw.kernel_width > 0.0 || raw.kernel_width.is_nan()).then_some(raw.kernel_width),
+        // `<= 0` asks for the median heuristic; NaN and the infinities go on to be refused.
+        kernel_width: (raw.kernel_width > 0.0 || !raw.kernel_width.is_finite()).then_some(raw.kernel_width),
         burn_in: raw.burn_in,
         subsample_size: raw.subsample,
         scale: raw.proposal_scale,
@@ -635,13 +636,23 @@ unsafe fn learner_options(raw: &gmc_learner_options, count: usize) -> Result<Lea
     })
 }
 
+/// The `gmc_learner_options` field of a Rust [`LearnerOptions`] parameter name.
+fn c_option_name(parameter: &str) -> &str {
+    match parameter {
+        "scale" => "proposal_scale",
+        "subsample_size" => "subsample",
+        other => other,
+    }
+}
+
 /// The status and message of a learner error; option errors name the C field.
 fn learner_error(error: LearnerError) -> FfiError {
     let message = error.to_string();
     match error {
-        LearnerError::InvalidOption(error) => {
-            FfiError::invalid_argument(&format!("options.{}", error.parameter), error.reason)
-        }
+        LearnerError::InvalidOption(error) => FfiError::invalid_argument(
+            &format!("options.{}", c_option_name(error.parameter)),
+            error.reason,
+        ),
         LearnerError::InvalidDemonstrations(reason) => FfiError::invalid_argument("demonstrations", reason),
         LearnerError::Evaluate { error, .. } => FfiError {
             message,

@@ -52,7 +52,8 @@ impl<T> Output<T> {
     }
 }
 
-/// Borrows a caller array of `count` values; NULL is fine when `count` is 0.
+/// Borrows a caller array of `count` values; NULL is fine when `count` is 0. A count whose
+/// arrays no memory can hold (more than `isize::MAX` bytes) is refused, before any read.
 ///
 /// # Safety
 /// `pointer` is NULL or valid for reading `count` values of `T` during the call.
@@ -66,6 +67,18 @@ pub(crate) unsafe fn read_slice<'a, T>(
     }
     if pointer.is_null() {
         return Err(FfiError::null_pointer(argument));
+    }
+    let fits = count
+        .checked_mul(std::mem::size_of::<T>())
+        .is_some_and(|bytes| isize::try_from(bytes).is_ok());
+    if !fits {
+        return Err(FfiError::invalid_argument(
+            argument,
+            format!(
+                "a count of {count} items of {} bytes is more than any array can hold",
+                std::mem::size_of::<T>()
+            ),
+        ));
     }
     // SAFETY: non-null and valid for `count` reads per the caller's contract.
     Ok(unsafe { std::slice::from_raw_parts(pointer, count) })

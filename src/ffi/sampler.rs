@@ -373,8 +373,11 @@ unsafe fn sampler_params(
     dim: usize,
     options: &gmc_sampler_options,
 ) -> Result<(EuclideanParams, f64), FfiError> {
-    let scale = if options.proposal_scale.is_nan() {
-        return Err(FfiError::invalid_argument("options.proposal_scale", "is NaN"));
+    let scale = if !options.proposal_scale.is_finite() {
+        return Err(FfiError::invalid_argument(
+            "options.proposal_scale",
+            format!("must be finite, not {}", options.proposal_scale),
+        ));
     } else if options.proposal_scale <= 0.0 {
         default_scale(dim)
     } else {

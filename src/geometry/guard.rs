@@ -16,6 +16,43 @@ const STL_HEADER_BYTES: u64 = 84;
 /// The bytes of one binary STL triangle: normal, three corners (12 × f32) and a `u16`.
 const STL_TRIANGLE_BYTES: u64 = 50;
 
+/// The deepest element nesting graspmc reads in XML (URDF, COLLADA); real files stay below
+/// twenty. The XML parsers recurse per level, so a deeper file would overflow the stack.
+pub const MAX_XML_DEPTH: usize = 256;
+
+/// Refuses XML whose elements nest deeper than [`MAX_XML_DEPTH`], before any parser sees it.
+///
+/// Counts start tags against end tags, skipping comments, CDATA, declarations and
+/// self-closing tags; malformed XML is left for the parser to report.
+pub(crate) fn check_xml_nesting(bytes: &[u8]) -> Result<(), String> {
+    let find = |haystack: &[u8], needle: &[u8]| haystack.windows(needle.len()).position(|w| w == needle);
+    let mut depth = 0usize;
+    let mut rest = bytes;
+    while let Some(start) = rest.iter().position(|&b| b == b'<') {
+        rest = &rest[start..];
+        let skip_to = |end: &[u8]| find(rest, end).map_or(rest.len(), |at| at + end.len());
+        let consumed = if rest.starts_with(b"<!--") {
+            skip_to(b"-->")
+        } else if rest.starts_with(b"<![CDATA[") {
+            skip_to(b"]]>")
+        } else {
+            let tag_end = skip_to(b">");
+            let tag = &rest[..tag_end];
+            if tag.starts_with(b"</") {
+                depth = depth.saturating_sub(1);
+            } else if !(tag.starts_with(b"<?") || tag.starts_with(b"<!") || tag.ends_with(b"/>")) {
+                depth += 1;
+                if depth > MAX_XML_DEPTH {
+                    return Err(format!("elements are nested more than {MAX_XML_DEPTH} deep"));
+                }
+            }
+            tag_end
+        };
+        rest = &rest[consumed..];
+    }
+    Ok(())
+}
+
 /// Checks an STL file: text starting with `solid` passes (the parser's allocations follow the
 /// text), anything else is binary and must be as long as its header says.
 ///
@@ -59,6 +96,7 @@ fn binary_stl_mismatch(bytes: &[u8]) -> Option<String> {
 /// (see the module doc). Element names are compared without their namespace prefix, as
 /// mesh-loader does.
 pub(super) fn check_collada(bytes: &[u8]) -> Result<(), String> {
+    check_xml_nesting(bytes)?;
     if bytes.windows(8).any(|w| w == b"<!ENTITY") {
         return Err("XML entity declarations (<!ENTITY>) are not accepted in COLLADA files".into());
     }

@@ -12,6 +12,8 @@ mod write;
 
 pub use convert::{from_parry_pose, from_parry_vector, to_parry_pose, to_parry_vector};
 pub use error::{MeshError, MeshErrorKind};
+pub use guard::MAX_XML_DEPTH;
+pub(crate) use guard::check_xml_nesting;
 pub use load::MAX_MESH_FILE_BYTES;
 pub use mesh::TriangleMesh;
 pub use properties::{BoundingBox, Topology};

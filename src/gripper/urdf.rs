@@ -32,8 +32,16 @@ impl GripperModel {
     /// Loads a gripper from a URDF file; relative mesh URIs resolve against its folder first.
     pub fn from_urdf_file(path: &Path, options: &UrdfOptions) -> Result<GripperModel, GripperError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|error| GripperError::new(&file, "", GripperErrorKind::Io(error)))?;
+        let bytes =
+            std::fs::read(path).map_err(|error| GripperError::new(&file, "", GripperErrorKind::Io(error)))?;
+        // Read but not text: malformed content, not a failure to read.
+        let text = String::from_utf8(bytes).map_err(|error| {
+            GripperError::new(
+                &file,
+                "",
+                GripperErrorKind::Malformed(format!("not UTF-8 text: {}", error.utf8_error())),
+            )
+        })?;
         let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Self::from_urdf_str(&text, &file, &base, options)
     }
@@ -104,6 +112,7 @@ fn first_of_single_elements(text: &str) -> Result<String, String> {
             }
         }
     }
+    crate::geometry::check_xml_nesting(text.as_bytes())?;
     let mut root: xml::Element = text
         .parse()
         .map_err(|error: xml::BuilderError| error.to_string())?;

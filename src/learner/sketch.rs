@@ -68,9 +68,10 @@ impl RoughSketch {
             0
         };
         let wanted_invalid = options.size - wanted_valid;
-        let mut valid = Vec::with_capacity(wanted_valid);
+        // Not reserved by the wanted sizes: `max_evaluations` may stop the drawing long before.
+        let mut valid = Vec::new();
         let mut seen_valid = HashSet::new();
-        let mut invalid = Vec::with_capacity(wanted_invalid);
+        let mut invalid = Vec::new();
         let mut walk_valid = Vec::new();
         let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
         let mut turn = 0;

@@ -95,6 +95,12 @@ impl GwsParams {
                 torsional_friction: self.torsional_friction,
             });
         }
+        // A single contact already past the bound could never be scored.
+        if self.wrenches_per_contact() > super::MAX_WRENCHES {
+            return Err(GwsError::TooManyWrenches {
+                count: self.wrenches_per_contact(),
+            });
+        }
         Ok(())
     }
 
