@@ -14,7 +14,10 @@
  *   through the matching gmc_<object>_free, which accepts NULL. Never release them with free().
  * - Caller-filled structs begin with `uint32_t struct_size`; fill them with the matching
  *   gmc_*_options_default() or _params_default() first, so the library knows which fields the
- *   caller's header had.
+ *   caller's header had. A struct_size below the first published layout is refused
+ *   (GMC_STATUS_INVALID_ARGUMENT); a larger one (a newer header) is accepted: the library reads
+ *   only the fields it knows and ignores the rest, and writes only its own fields into a
+ *   struct it fills. Callback structs and the library-filled structs follow the same rule.
  * - Units: metres and radians. Quaternions are stored w, x, y, z. Matrices are row-major.
  * - Threads: functions without a handle may be called from any thread at any time. A handle is
  *   used by one thread at a time. No panic, and no C++ exception, may cross this boundary:
