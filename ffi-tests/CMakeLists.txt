@@ -1,7 +1,8 @@
 # C11 tests of the C ABI, one executable per test_*.c, test_version against the static library;
 # C++17 tests, one per test_*.cpp: test_pose_cxx (the C header from C++) and test_cxx_api (the
 # C++ API of graspmc.hpp). GRASPMC_SANITIZE builds them with ASan + UBSan; GRASPMC_VALGRIND runs
-# each under valgrind memcheck, where a definite leak fails.
+# each under valgrind memcheck, where a definite leak fails (and test_handle_cycles once more
+# without it, for its resident-memory bounds).
 file(GLOB _c_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.c")
 file(GLOB _cxx_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 find_package(Threads REQUIRED)
@@ -27,6 +28,8 @@ function(graspmc_add_ffi_test name source library)
     add_test(NAME ${name}
              COMMAND ${VALGRIND_PROGRAM} --error-exitcode=1 --leak-check=full
                      --errors-for-leak-kinds=definite,indirect $<TARGET_FILE:${name}>)
+    # Tests with long loops (test_concurrency) shrink them under valgrind.
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT GMC_TEST_UNDER_VALGRIND=1)
   else()
     add_test(NAME ${name} COMMAND ${name})
   endif()
@@ -41,6 +44,12 @@ foreach(_source IN LISTS _c_tests)
   endif()
   set_target_properties(${_name} PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 endforeach()
+
+if(GRASPMC_VALGRIND)
+  # The resident-memory bounds of test_handle_cycles hold without instrumentation only: this
+  # build's binaries are uninstrumented, so run it once more directly.
+  add_test(NAME test_handle_cycles_rss COMMAND test_handle_cycles)
+endif()
 
 foreach(_source IN LISTS _cxx_tests)
   get_filename_component(_name "${_source}" NAME_WE)
