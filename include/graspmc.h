@@ -16,9 +16,14 @@
  *   gmc_*_options_default() or _params_default() first, so the library knows which fields the
  *   caller's header had.
  * - Units: metres and radians. Quaternions are stored w, x, y, z. Matrices are row-major.
- * - Threads: functions without a handle may be called from any thread at any time. A handle is
- *   used by one thread at a time. No panic, and no C++ exception, may cross this boundary:
- *   graspmc turns its own panics into GMC_STATUS_PANIC.
+ * - Threads: functions without a handle may be called from any thread at any time. Grippers,
+ *   objects and evaluators (the `const` handles) are immutable: any number of threads may use
+ *   and share one at once, evaluations and learners over it included, and free their references
+ *   in any order. Learners and samplers are used by one thread at a time, which may change
+ *   between calls. Results do not depend on threads: a learner or sampler gives the same chain,
+ *   bit for bit, for the same inputs and seed, whatever else runs at the same time. No panic,
+ *   and no C++ exception, may cross this boundary: graspmc turns its own panics into
+ *   GMC_STATUS_PANIC.
  */
 
 

@@ -97,6 +97,14 @@ grep -qxF "5 demonstrations (built-in evaluator)" <<<"$dart_run" \
   && grep -qE "^agreement over 300 seeded poses: " <<<"$dart_run" \
   && grep -qE "^learned grasps the built-in evaluator also calls valid: [1-9][0-9]* of " <<<"$dart_run" \
   || { echo "error: dart_evaluator did not compare the evaluators and learn grasps on DART" >&2; exit 1; }
+# The quick examples again under valgrind memcheck, against the installed library: any memory
+# error or definite leak fails. learn_grasps (demonstrations on a real mesh: 250 s under
+# valgrind even for 20 iterations), the DART and the Bullet examples are too slow there; the
+# learner, demonstrations and callback evaluators they drive are covered by the ffi tests above.
+for example in map_grasp evaluate_grasp quality_callback; do
+  valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect \
+    "$prefix/examples/$example" >/dev/null
+done
 export PKG_CONFIG_PATH="$prefix/usr/lib/pkgconfig"
 # shellcheck disable=SC2046 # word splitting of the pkg-config flags is intended
 cc -std=c11 -Wall -Wextra -Werror examples-c/map_grasp.c -o "$prefix/map_grasp_pc" $(pkg-config --cflags --libs graspmc)
