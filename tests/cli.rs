@@ -348,18 +348,6 @@ fn demos_then_learn_write_outputs_that_agree_with_the_library() {
     assert_eq!(std::fs::read(&csv).unwrap(), std::fs::read(&csv2).unwrap());
 }
 
-/// `runs.csv` of an experiment without the `seconds` column.
-fn runs_without_time(out: &Path) -> Vec<Vec<String>> {
-    let (header, rows) = read_csv(&out.join("runs.csv"));
-    let seconds = column(&header, "seconds");
-    rows.into_iter()
-        .map(|mut row| {
-            row.remove(seconds);
-            row
-        })
-        .collect()
-}
-
 #[test]
 #[cfg_attr(debug_assertions, ignore = "runs a small experiment: run in release")]
 fn experiment_writes_every_output_and_does_not_depend_on_threads() {
@@ -431,8 +419,126 @@ fn experiment_writes_every_output_and_does_not_depend_on_threads() {
     let (_, demonstrations) = read_csv(&out.join("demonstrations.csv"));
     assert_eq!(demonstrations.len(), 5);
 
-    // One thread gives the same runs.
+    // One thread gives the same runs, and the same bytes in every file.
     let single = dir.path().join("single");
     graspmc_ok(&[&small[..], &["--threads", "1", "--out", path_arg(&single)]].concat());
-    assert_eq!(runs_without_time(&out), runs_without_time(&single));
+    assert_same_outputs(&out, &single);
+}
+
+/// A file's bytes without what measures time: the `seconds` column of `runs.csv`, the wall-time
+/// line of `table.md` (which also names the thread count), the `*_seconds` fields of a JSON
+/// file. Everything else stays as written.
+fn without_times(path: &Path) -> Vec<u8> {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let name = path.file_name().unwrap().to_str().unwrap();
+    let lines_without = |timed: &dyn Fn(&str) -> bool| {
+        String::from_utf8_lossy(&bytes)
+            .split_inclusive('\n')
+            .filter(|line| !timed(line))
+            .collect::<String>()
+            .into_bytes()
+    };
+    match name {
+        "runs.csv" => {
+            let (header, rows) = read_csv(path);
+            let seconds = column(&header, "seconds");
+            [header]
+                .into_iter()
+                .chain(rows)
+                .map(|mut row| {
+                    row.remove(seconds);
+                    row.join(",") + "\n"
+                })
+                .collect::<String>()
+                .into_bytes()
+        }
+        "table.md" => lines_without(&|line| line.starts_with("wall time ")),
+        _ if name.ends_with(".json") => lines_without(&|line| line.contains("_seconds\": ")),
+        _ => bytes,
+    }
+}
+
+/// Fails unless folders `a` and `b` hold the same files with the same bytes, times aside
+/// ([`without_times`]).
+fn assert_same_outputs(a: &Path, b: &Path) {
+    let names = |dir: &Path| {
+        let mut names: Vec<_> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|entry| entry.unwrap().file_name())
+            .collect();
+        names.sort();
+        names
+    };
+    assert_eq!(
+        names(a),
+        names(b),
+        "{} and {} hold different files",
+        a.display(),
+        b.display()
+    );
+    assert!(!names(a).is_empty());
+    for name in names(a) {
+        assert!(
+            without_times(&a.join(&name)) == without_times(&b.join(&name)),
+            "{name:?} differs between {} and {}",
+            a.display(),
+            b.display()
+        );
+    }
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "demonstrates and learns: run in release")]
+fn demos_learn_and_evaluate_write_the_same_bytes_for_the_same_seed_whatever_the_threads() {
+    let dir = tempfile::tempdir().unwrap();
+    let write_all = |out: &Path, threads: &str| {
+        std::fs::create_dir(out).unwrap();
+        let demos = out.join("demos.csv");
+        graspmc_ok(&[
+            "demos",
+            "--object",
+            "plate",
+            "--count",
+            "2",
+            "--seed",
+            "4",
+            "-o",
+            path_arg(&demos),
+        ]);
+        graspmc_ok(&[
+            "learn",
+            "--object",
+            "plate",
+            "--demos",
+            path_arg(&demos),
+            "--bias",
+            "weak",
+            "--iterations",
+            "30",
+            "--burn-in",
+            "10",
+            "--seed",
+            "9",
+            "--csv",
+            path_arg(&out.join("grasps.csv")),
+            "--json",
+            path_arg(&out.join("grasps.json")),
+        ]);
+        graspmc_ok(&[
+            "evaluate",
+            path_arg(&out.join("grasps.csv")),
+            "--object",
+            "plate",
+            "--threads",
+            threads,
+            "-o",
+            path_arg(&out.join("evaluated.csv")),
+        ]);
+    };
+    let (one, two) = (dir.path().join("one"), dir.path().join("two"));
+    write_all(&one, "1");
+    write_all(&two, "2");
+    assert_same_outputs(&one, &two);
+    let (_, evaluated) = read_csv(&one.join("evaluated.csv"));
+    assert!(!evaluated.is_empty(), "the learner found grasps to evaluate");
 }

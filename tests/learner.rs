@@ -373,3 +373,31 @@ fn learns_valid_grasps_of_the_bundled_pitcher_with_the_built_in_evaluator() {
     let overhead = 1.0 - stats.evaluating_time.as_secs_f64() / stats.sampler.elapsed.as_secs_f64();
     eprintln!("learner overhead beyond the evaluator: {:.1} %", 100.0 * overhead);
 }
+
+#[test]
+fn learners_on_threads_sharing_one_evaluator_equal_sequential_runs() {
+    // The handles C shares between threads are these types: immutable ones `Send + Sync`, a
+    // learner `Send` (one thread at a time, any thread).
+    fn shareable<T: Send + Sync + ?Sized>() {}
+    fn movable<T: Send>() {}
+    shareable::<graspmc::gripper::Gripper>();
+    shareable::<GraspObject>();
+    shareable::<BuiltinEvaluator>();
+    shareable::<dyn GraspEvaluator>();
+    movable::<Learner>();
+
+    let evaluator = handle_evaluator();
+    let run = |seed: u64| {
+        let mut learner = Learner::new(evaluator.clone(), &demonstrations(), &options(seed), None).unwrap();
+        learner.run(200, |_| ControlFlow::Continue(())).unwrap();
+        (learner.chain().to_vec(), learner.grasps().to_vec())
+    };
+    let seeds = [3, 4, 5, 6];
+    let sequential: Vec<_> = seeds.iter().map(|&seed| run(seed)).collect();
+    let concurrent: Vec<_> = std::thread::scope(|scope| {
+        let threads: Vec<_> = seeds.iter().map(|&seed| scope.spawn(move || run(seed))).collect();
+        threads.into_iter().map(|thread| thread.join().unwrap()).collect()
+    });
+    assert_eq!(sequential, concurrent);
+    assert_ne!(sequential[0].0, sequential[1].0);
+}
