@@ -15,32 +15,46 @@ use super::{MeshError, MeshErrorKind, TriangleMesh};
 /// The largest mesh file graspmc reads (1 GiB); larger files are refused before reading.
 pub const MAX_MESH_FILE_BYTES: u64 = 1 << 30;
 
-/// A mesh file format, from the file's extension.
+/// A mesh file format: [`TriangleMesh::load`] takes it from the file's extension,
+/// [`TriangleMesh::from_bytes`] from its caller.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Format {
+pub enum MeshFormat {
+    /// STL, ASCII or binary (`.stl`).
     Stl,
+    /// Wavefront OBJ (`.obj`).
     Obj,
+    /// COLLADA (`.dae`).
     Collada,
 }
 
-impl Format {
-    fn of(path: &Path) -> Result<Format, MeshErrorKind> {
+impl MeshFormat {
+    /// The format of a file name's extension, in any case: `.stl`, `.obj` or `.dae`.
+    pub fn of(path: &Path) -> Result<MeshFormat, MeshErrorKind> {
         let extension = path.extension().map(|e| e.to_string_lossy().into_owned());
         match extension.as_deref().map(str::to_ascii_lowercase).as_deref() {
-            Some("stl") => Ok(Format::Stl),
-            Some("obj") => Ok(Format::Obj),
-            Some("dae") => Ok(Format::Collada),
+            Some("stl") => Ok(MeshFormat::Stl),
+            Some("obj") => Ok(MeshFormat::Obj),
+            Some("dae") => Ok(MeshFormat::Collada),
             _ => Err(MeshErrorKind::UnsupportedFormat { extension }),
         }
     }
+
+    /// A file name of this format, for mesh-loader's messages about a mesh given in memory.
+    fn placeholder_path(self) -> &'static Path {
+        Path::new(match self {
+            MeshFormat::Stl => "mesh.stl",
+            MeshFormat::Obj => "mesh.obj",
+            MeshFormat::Collada => "mesh.dae",
+        })
+    }
 }
 
-impl fmt::Display for Format {
+impl fmt::Display for MeshFormat {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(match self {
-            Format::Stl => "STL",
-            Format::Obj => "OBJ",
-            Format::Collada => "COLLADA",
+            MeshFormat::Stl => "STL",
+            MeshFormat::Obj => "OBJ",
+            MeshFormat::Collada => "COLLADA",
         })
     }
 }
@@ -65,14 +79,34 @@ impl TriangleMesh {
     pub fn load(path: &Path, scale: Vector3<f64>) -> Result<TriangleMesh, MeshError> {
         let in_file = |kind| MeshError::in_file(path, kind);
         check_scale(&scale).map_err(in_file)?;
-        let format = Format::of(path).map_err(in_file)?;
+        let format = MeshFormat::of(path).map_err(in_file)?;
         let bytes = read_bounded(path).map_err(|error| in_file(MeshErrorKind::Read(error)))?;
-        let (vertices, triangles) =
-            parse(format, &bytes, path).map_err(|reason| in_file(MeshErrorKind::Malformed(reason)))?;
+        Self::parsed(format, &bytes, path, scale).map_err(|error| error.with_path(path))
+    }
+
+    /// Reads a mesh of `format` from the bytes of a file, scales and welds it, as
+    /// [`TriangleMesh::load`] does; its errors name no file.
+    pub fn from_bytes(
+        bytes: &[u8],
+        format: MeshFormat,
+        scale: Vector3<f64>,
+    ) -> Result<TriangleMesh, MeshError> {
+        check_scale(&scale).map_err(MeshError::in_memory)?;
+        Self::parsed(format, bytes, format.placeholder_path(), scale)
+    }
+
+    /// Parses, scales and welds `bytes`; `path` names them in mesh-loader's messages.
+    fn parsed(
+        format: MeshFormat,
+        bytes: &[u8],
+        path: &Path,
+        scale: Vector3<f64>,
+    ) -> Result<TriangleMesh, MeshError> {
+        let (vertices, triangles) = parse(format, bytes, path)
+            .map_err(|reason| MeshError::in_memory(MeshErrorKind::Malformed(reason)))?;
         TriangleMesh::from_parts(vertices, triangles)
             .and_then(|mesh| mesh.scaled(scale))
             .and_then(|mesh| mesh.welded())
-            .map_err(|error| error.with_path(path))
     }
 }
 
@@ -103,22 +137,22 @@ fn read_bounded(path: &Path) -> io::Result<Vec<u8>> {
 type Soup = (Vec<Vector3<f64>>, Vec<[u32; 3]>);
 
 /// The merged triangle soup of every sub-mesh, in f64, or why the file is malformed.
-fn parse(format: Format, bytes: &[u8], path: &Path) -> Result<Soup, String> {
+fn parse(format: MeshFormat, bytes: &[u8], path: &Path) -> Result<Soup, String> {
     match format {
-        Format::Stl => check_stl(bytes)?,
-        Format::Collada => check_collada(bytes)?,
-        Format::Obj => {}
+        MeshFormat::Stl => check_stl(bytes)?,
+        MeshFormat::Collada => check_collada(bytes)?,
+        MeshFormat::Obj => {}
     }
     let loader = mesh_loader::Loader::default();
     // mesh-loader panics on some malformed COLLADA (dangling references, `todo!()` paths); the
     // checks above prevent the allocations that would abort, this turns the panics into errors.
     let parsed = catch_unwind(AssertUnwindSafe(|| match format {
-        Format::Stl => loader.load_stl_from_slice(bytes, path),
+        MeshFormat::Stl => loader.load_stl_from_slice(bytes, path),
         // Materials are not needed: the reader refuses every `mtllib`, which mesh-loader ignores.
-        Format::Obj => loader.load_obj_from_slice_with_reader(bytes, path, |_| {
+        MeshFormat::Obj => loader.load_obj_from_slice_with_reader(bytes, path, |_| {
             Err(io::Error::from(io::ErrorKind::Unsupported))
         }),
-        Format::Collada => loader.load_collada_from_slice(bytes, path),
+        MeshFormat::Collada => loader.load_collada_from_slice(bytes, path),
     }));
     let scene = match parsed {
         Ok(result) => result.map_err(|error| error.to_string())?,
@@ -164,15 +198,21 @@ mod tests {
 
     #[test]
     fn the_format_follows_the_extension_in_any_case() {
-        assert!(matches!(Format::of(Path::new("a/b.STL")), Ok(Format::Stl)));
-        assert!(matches!(Format::of(Path::new("b.Obj")), Ok(Format::Obj)));
-        assert!(matches!(Format::of(Path::new("c.dae")), Ok(Format::Collada)));
         assert!(matches!(
-            Format::of(Path::new("d.ply")),
+            MeshFormat::of(Path::new("a/b.STL")),
+            Ok(MeshFormat::Stl)
+        ));
+        assert!(matches!(MeshFormat::of(Path::new("b.Obj")), Ok(MeshFormat::Obj)));
+        assert!(matches!(
+            MeshFormat::of(Path::new("c.dae")),
+            Ok(MeshFormat::Collada)
+        ));
+        assert!(matches!(
+            MeshFormat::of(Path::new("d.ply")),
             Err(MeshErrorKind::UnsupportedFormat { extension: Some(e) }) if e == "ply"
         ));
         assert!(matches!(
-            Format::of(Path::new("noextension")),
+            MeshFormat::of(Path::new("noextension")),
             Err(MeshErrorKind::UnsupportedFormat { extension: None })
         ));
     }

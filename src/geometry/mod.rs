@@ -12,6 +12,6 @@ mod write;
 
 pub use convert::{from_parry_pose, from_parry_vector, to_parry_pose, to_parry_vector};
 pub use error::{MeshError, MeshErrorKind};
-pub use load::MAX_MESH_FILE_BYTES;
+pub use load::{MAX_MESH_FILE_BYTES, MeshFormat};
 pub use mesh::TriangleMesh;
 pub use properties::{BoundingBox, Topology};
