@@ -176,8 +176,9 @@ pub unsafe extern "C" fn gmc_gws_params_default(params: *mut gmc_gws_params) -> 
 /// `GMC_STATUS_INVALID_ARGUMENT` names the offending contact index or field: NaN or infinite
 /// values, a zero or non-unit normal (beyond 1e-6), negative friction, fewer than 3 cone edges
 /// with friction, a non-positive torque scale, an unknown method, more than
-/// `GMC_GWS_MAX_WRENCHES` wrenches. `GMC_STATUS_NUMERICAL_ERROR` carries Qhull's message when
-/// the hull fails. `*out` is written only on success. Thread-safe; no state.
+/// `GMC_GWS_MAX_WRENCHES` wrenches, a contact whose wrench overflows (finite values whose torque
+/// or friction force is too large for a double). `GMC_STATUS_NUMERICAL_ERROR` carries Qhull's
+/// message when the hull fails. `*out` is written only on success. Thread-safe; no state.
 ///
 /// # Safety
 /// `contacts` is valid for `count` contacts (NULL only with `count = 0`); `params` NULL or a

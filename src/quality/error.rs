@@ -61,6 +61,13 @@ pub enum GwsError {
         /// The number of wrenches the input would generate (saturated at `usize::MAX`).
         count: usize,
     },
+    /// A wrench of contact `index` has an infinite component or norm: the contact's point is too
+    /// far from the torque reference for the torque scale, or the friction is too large, for
+    /// the wrench to be represented.
+    WrenchOverflow {
+        /// Index of the contact in the input slice.
+        index: usize,
+    },
     /// Qhull failed (for example a precision error, or it built a hull wider than the accepted
     /// tolerance, see the module `quality::hull`): its error code and the first line of its
     /// message. Only the
@@ -95,6 +102,11 @@ impl fmt::Display for GwsError {
                 f,
                 "{count} wrenches requested, at most {} allowed",
                 super::MAX_WRENCHES
+            ),
+            Self::WrenchOverflow { index } => write!(
+                f,
+                "contact {index}: its wrench overflows (the point is too far from torque_reference \
+                 for torque_scale, or the friction is too large)"
             ),
             Self::Hull(message) => write!(f, "qhull failed: {message}"),
         }

@@ -43,13 +43,18 @@ impl Contact {
 ///
 /// # Errors
 /// The first invalid parameter ([`GwsParams::validate`]), [`GwsError::TooManyWrenches`] above
-/// [`MAX_WRENCHES`], then the first invalid contact: a non-finite point or normal, or a normal
-/// whose length is not 1 within [`NORMAL_TOLERANCE`].
+/// [`MAX_WRENCHES`], then the first invalid contact: a non-finite point or normal, a normal
+/// whose length is not 1 within [`NORMAL_TOLERANCE`], or [`GwsError::WrenchOverflow`] when a
+/// wrench's norm is not finite.
 pub fn primitive_wrenches(contacts: &[Contact], params: &GwsParams) -> Result<Vec<Wrench>, GwsError> {
     params.validate()?;
     let count = contacts.len().saturating_mul(params.wrenches_per_contact());
     if count > MAX_WRENCHES {
         return Err(GwsError::TooManyWrenches { count });
+    }
+    if contacts.is_empty() {
+        // Without contacts `cone_edges` is unbounded: the cone below is never built.
+        return Ok(Vec::new());
     }
     let normals = contacts
         .iter()
@@ -67,8 +72,9 @@ pub fn primitive_wrenches(contacts: &[Contact], params: &GwsParams) -> Result<Ve
         Vec::new()
     };
     let mut wrenches = Vec::with_capacity(count);
-    for (contact, normal) in contacts.iter().zip(normals) {
+    for (index, (contact, normal)) in contacts.iter().zip(normals).enumerate() {
         let arm = contact.point - params.torque_reference;
+        let first = wrenches.len();
         let mut push = |force: Vector3<f64>, torque: Vector3<f64>| {
             let torque = torque / params.torque_scale;
             wrenches.push(Wrench::new(
@@ -89,6 +95,11 @@ pub fn primitive_wrenches(contacts: &[Contact], params: &GwsParams) -> Result<Ve
             let twist = normal * params.torsional_friction;
             push(normal, moment + twist);
             push(normal, moment - twist);
+        }
+        // Finite inputs can still overflow (a point 1e300 from the reference, ρ = 1e-300):
+        // every later step needs finite norms.
+        if !wrenches[first..].iter().all(|w| w.norm().is_finite()) {
+            return Err(GwsError::WrenchOverflow { index });
         }
     }
     Ok(wrenches)
@@ -138,6 +149,31 @@ mod tests {
             cone_edges,
             ..GwsParams::default()
         }
+    }
+
+    #[test]
+    fn no_contacts_build_no_cone_however_many_edges() {
+        // Found by the gws_evaluate fuzz target: the cone of 1.7e9 edges was built for no contact.
+        assert_eq!(primitive_wrenches(&[], &params(0.5, u32::MAX)), Ok(Vec::new()));
+    }
+
+    #[test]
+    fn finite_inputs_whose_wrench_overflows_are_refused() {
+        // Found by the gws_evaluate fuzz target: infinite torques made the fast path loop.
+        let contact = Contact::new(Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.0, 1.0, 0.0));
+        let far = GwsParams {
+            torque_reference: Vector3::new(-f64::MAX, 0.0, 0.0),
+            ..params(0.5, 8)
+        };
+        assert_eq!(
+            primitive_wrenches(&[contact, contact], &far),
+            Err(GwsError::WrenchOverflow { index: 0 })
+        );
+        let slippery = params(f64::MAX, 8);
+        assert_eq!(
+            primitive_wrenches(&[contact], &slippery),
+            Err(GwsError::WrenchOverflow { index: 0 })
+        );
     }
 
     #[test]
