@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Runs every test of graspmc: formatting and lints, the Rust tests (with the header drift
-# check), the C/C++ tests under ctest with AddressSanitizer and again under valgrind, and a
-# consumer project built against the installed package with find_package and pkg-config
-# (examples-c, the DART evaluator included).
+# check), a short bounded run of each fuzz target, the C/C++ tests under ctest with
+# AddressSanitizer and again under valgrind, and a consumer project built against the installed
+# package with find_package and pkg-config (examples-c, the DART evaluator included).
 #
 # On a fresh Debian machine with only the Rust toolchain it first installs what is missing
 # (apt-get as root, or through sudo), Bullet for the Bullet example included.
@@ -42,6 +42,29 @@ cargo test --locked --profile ci -- --include-ignored
 
 step "benchmarks and examples build (they are run by hand: cargo bench)"
 cargo build --locked --profile ci --benches --examples
+
+step "fuzzing: each cargo-fuzz target of fuzz/ for ${GRASPMC_FUZZ_SECONDS:=20} s from its seeds"
+# cargo-fuzz builds with nightly-only flags (-Z sanitizer=address, sanitizer coverage);
+# RUSTC_BOOTSTRAP=1 lets the stable compiler take them. Any crash, panic, hang (-timeout) or
+# memory blow-up (-rss_limit_mb) fails here and leaves the input in fuzz/artifacts/<target>/:
+# fix the library and commit the input under tests/data/fuzz-regressions/<target>/, which
+# tests/fuzz_regressions.rs replays.
+command -v cargo-fuzz >/dev/null || cargo install --locked cargo-fuzz
+cargo fmt --manifest-path fuzz/Cargo.toml --all -- --check
+fuzz() { (cd fuzz && RUSTC_BOOTSTRAP=1 cargo fuzz "$1" --codegen-units 16 "${@:2}"); }
+fuzz build
+fuzz_log=$(mktemp)
+for target in $(cd fuzz && cargo fuzz list); do
+  mkdir -p "fuzz/corpus/$target"
+  if ! fuzz run "$target" "corpus/$target" "seeds/$target" -- -max_total_time="$GRASPMC_FUZZ_SECONDS" \
+    -timeout=10 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 >"$fuzz_log" 2>&1; then
+    tail -n 60 "$fuzz_log" && rm -f "$fuzz_log"
+    echo "error: the fuzz target $target failed; its input is in fuzz/artifacts/$target/" >&2
+    exit 1
+  fi
+  echo "$target: $(grep -oE '^stat::number_of_executed_units: [0-9]+' "$fuzz_log" | grep -oE '[0-9]+$') runs, $(grep -cE '^#[0-9]+.*NEW ' "$fuzz_log") new inputs"
+done
+rm -f "$fuzz_log"
 
 cmake_common=(-DGRASPMC_CARGO_TARGET_DIR="$root/target" -DGRASPMC_CARGO_PROFILE=ci)
 
