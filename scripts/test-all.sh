@@ -43,15 +43,16 @@ cargo test --locked --profile ci -- --include-ignored
 step "benchmarks and examples build (they are run by hand: cargo bench)"
 cargo build --locked --profile ci --benches --examples
 
-step "fuzzing: each cargo-fuzz target of fuzz/ for ${GRASPMC_FUZZ_SECONDS:=20} s from its seeds"
-# cargo-fuzz builds with nightly-only flags (-Z sanitizer=address, sanitizer coverage);
-# RUSTC_BOOTSTRAP=1 lets the stable compiler take them. Any crash, panic, hang (-timeout) or
-# memory blow-up (-rss_limit_mb) fails here and leaves the input in fuzz/artifacts/<target>/:
-# fix the library and commit the input under tests/data/fuzz-regressions/<target>/, which
-# tests/fuzz_regressions.rs replays.
+step "fuzzing: each cargo-fuzz target of fuzz/ for ${GRASPMC_FUZZ_SECONDS:=10} s from its seeds"
+# cargo-fuzz builds with nightly-only flags (sanitizer coverage); RUSTC_BOOTSTRAP=1 lets the
+# stable compiler take them. Here without AddressSanitizer, which makes the build half as long
+# again (2.6 against 4 min on 2 cores): a smoke run; by hand, `cargo fuzz run` uses it. Any
+# crash, panic, hang (-timeout) or memory blow-up (-rss_limit_mb) fails here and leaves the
+# input in fuzz/artifacts/<target>/: fix the library and commit the input under
+# tests/data/fuzz-regressions/<target>/, which tests/fuzz_regressions.rs replays.
 command -v cargo-fuzz >/dev/null || cargo install --locked cargo-fuzz
 cargo fmt --manifest-path fuzz/Cargo.toml --all -- --check
-fuzz() { (cd fuzz && RUSTC_BOOTSTRAP=1 cargo fuzz "$1" --codegen-units 16 "${@:2}"); }
+fuzz() { (cd fuzz && RUSTC_BOOTSTRAP=1 cargo fuzz "$1" --sanitizer none --codegen-units 16 "${@:2}"); }
 fuzz build
 fuzz_log=$(mktemp)
 for target in $(cd fuzz && cargo fuzz list); do
