@@ -52,10 +52,6 @@ pub fn primitive_wrenches(contacts: &[Contact], params: &GwsParams) -> Result<Ve
     if count > MAX_WRENCHES {
         return Err(GwsError::TooManyWrenches { count });
     }
-    if contacts.is_empty() {
-        // Without contacts `cone_edges` is unbounded: the cone below is never built.
-        return Ok(Vec::new());
-    }
     let normals = contacts
         .iter()
         .enumerate()
@@ -152,9 +148,15 @@ mod tests {
     }
 
     #[test]
-    fn no_contacts_build_no_cone_however_many_edges() {
-        // Found by the gws_evaluate fuzz target: the cone of 1.7e9 edges was built for no contact.
-        assert_eq!(primitive_wrenches(&[], &params(0.5, u32::MAX)), Ok(Vec::new()));
+    fn a_cone_of_more_edges_than_wrenches_allowed_is_refused_even_without_contacts() {
+        // Found by the gws_evaluate fuzz target: the cone of 4.3e9 edges was built for no contact.
+        assert_eq!(
+            primitive_wrenches(&[], &params(0.5, u32::MAX)),
+            Err(GwsError::TooManyWrenches {
+                count: u32::MAX as usize
+            })
+        );
+        assert_eq!(primitive_wrenches(&[], &params(0.5, 8)), Ok(Vec::new()));
     }
 
     #[test]
