@@ -423,43 +423,23 @@ fn experiment_writes_every_output_and_does_not_depend_on_threads() {
     let single = dir.path().join("single");
     graspmc_ok(&[&small[..], &["--threads", "1", "--out", path_arg(&single)]].concat());
     assert_same_outputs(&out, &single);
+    assert!(!header.iter().any(|name| name == "seconds"));
+
+    // --timings adds the measured times.
+    let timed = dir.path().join("timed");
+    graspmc_ok(&[&small[..], &["--timings", "--out", path_arg(&timed)]].concat());
+    let (timed_header, _) = read_csv(&timed.join("runs.csv"));
+    assert_eq!(timed_header.last().map(String::as_str), Some("seconds"));
+    let table_md = std::fs::read_to_string(timed.join("table.md")).unwrap();
+    assert!(table_md.contains("\nwall time "), "{table_md}");
+    assert!(
+        !std::fs::read_to_string(out.join("table.md"))
+            .unwrap()
+            .contains("wall time")
+    );
 }
 
-/// A file's bytes without what measures time: the `seconds` column of `runs.csv`, the wall-time
-/// line of `table.md` (which also names the thread count), the `*_seconds` fields of a JSON
-/// file. Everything else stays as written.
-fn without_times(path: &Path) -> Vec<u8> {
-    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let name = path.file_name().unwrap().to_str().unwrap();
-    let lines_without = |timed: &dyn Fn(&str) -> bool| {
-        String::from_utf8_lossy(&bytes)
-            .split_inclusive('\n')
-            .filter(|line| !timed(line))
-            .collect::<String>()
-            .into_bytes()
-    };
-    match name {
-        "runs.csv" => {
-            let (header, rows) = read_csv(path);
-            let seconds = column(&header, "seconds");
-            [header]
-                .into_iter()
-                .chain(rows)
-                .map(|mut row| {
-                    row.remove(seconds);
-                    row.join(",") + "\n"
-                })
-                .collect::<String>()
-                .into_bytes()
-        }
-        "table.md" => lines_without(&|line| line.starts_with("wall time ")),
-        _ if name.ends_with(".json") => lines_without(&|line| line.contains("_seconds\": ")),
-        _ => bytes,
-    }
-}
-
-/// Fails unless folders `a` and `b` hold the same files with the same bytes, times aside
-/// ([`without_times`]).
+/// Fails unless folders `a` and `b` hold the same files with the same bytes.
 fn assert_same_outputs(a: &Path, b: &Path) {
     let names = |dir: &Path| {
         let mut names: Vec<_> = std::fs::read_dir(dir)
@@ -479,7 +459,7 @@ fn assert_same_outputs(a: &Path, b: &Path) {
     assert!(!names(a).is_empty());
     for name in names(a) {
         assert!(
-            without_times(&a.join(&name)) == without_times(&b.join(&name)),
+            std::fs::read(a.join(&name)).unwrap() == std::fs::read(b.join(&name)).unwrap(),
             "{name:?} differs between {} and {}",
             a.display(),
             b.display()
@@ -541,4 +521,27 @@ fn demos_learn_and_evaluate_write_the_same_bytes_for_the_same_seed_whatever_the_
     assert_same_outputs(&one, &two);
     let (_, evaluated) = read_csv(&one.join("evaluated.csv"));
     assert!(!evaluated.is_empty(), "the learner found grasps to evaluate");
+    // --timings adds the measured times to the JSON.
+    let json = |path: &Path| std::fs::read_to_string(path).unwrap();
+    assert!(!json(&one.join("grasps.json")).contains("_seconds"));
+    let timed = dir.path().join("timed.json");
+    graspmc_ok(&[
+        "learn",
+        "--object",
+        "plate",
+        "--demos",
+        path_arg(&one.join("demos.csv")),
+        "--iterations",
+        "5",
+        "--burn-in",
+        "5",
+        "--timings",
+        "--csv",
+        path_arg(&dir.path().join("timed.csv")),
+        "--json",
+        path_arg(&timed),
+    ]);
+    for field in ["sketch_seconds", "chain_seconds", "evaluating_seconds"] {
+        assert!(json(&timed).contains(&format!("\"{field}\"")), "{field}");
+    }
 }

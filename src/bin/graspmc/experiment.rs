@@ -81,6 +81,11 @@ pub struct ExperimentArgs {
     /// The folder the table, runs, grasps and figures are written to
     #[arg(long, value_name = "DIR", default_value = "results")]
     out: PathBuf,
+    /// Also write the measured times (the `seconds` of every run in runs.csv, the wall time in
+    /// table.md); without them the same seed writes the same bytes on every machine and thread
+    /// count. They are printed either way.
+    #[arg(long)]
+    timings: bool,
 }
 
 /// A learning method of the study: the baseline or Kameleon at one bias.
@@ -223,11 +228,11 @@ pub fn run(args: &ExperimentArgs) -> CliResult<()> {
     let study = study(args, &gripper, &names, &biases, c_values, threads)?;
     let started = Instant::now();
     let table = table::Table::of(&study);
-    files::write_all(&args.out, &study)?;
+    files::write_all(&args.out, &study, args.timings)?;
     figures::draw_all(&args.out, &study)?;
     let mut study = study;
     study.timing.wall[3] = started.elapsed().as_secs_f64();
-    table::write(&args.out, &study, &table)?;
+    table::write(&args.out, &study, &table, args.timings)?;
     print!("{}", table.markdown(&study));
     println!("{}", table::timing_text(&study.timing));
     println!(

@@ -61,6 +61,11 @@ pub struct LearnArgs {
     /// Learned grasps, demonstrations, options and statistics as JSON
     #[arg(long, value_name = "PATH", default_value = "grasps.json")]
     json: PathBuf,
+    /// Also write the measured times into the JSON (`sketch_seconds`, `chain_seconds`,
+    /// `evaluating_seconds`); without them the same seed writes the same bytes on every
+    /// machine. They are printed either way.
+    #[arg(long)]
+    timings: bool,
 }
 
 /// The learner error as a command error: an option out of range is a usage error.
@@ -136,7 +141,7 @@ pub fn run(args: &LearnArgs) -> CliResult<()> {
             "seed": args.seed,
         },
         "demonstrations": demonstrations.iter().map(pose_json).collect::<Vec<_>>(),
-        "stats": stats_json(&stats),
+        "stats": stats_json(&stats, args.timings),
         "grasps": learner.grasps().iter().map(|g| json!({
             "pose": pose_json(&g.pose),
             "quality": g.quality,
@@ -190,9 +195,10 @@ fn number(value: f64) -> Value {
     }
 }
 
-fn stats_json(stats: &LearnerStats) -> Value {
+/// The statistics as JSON, with the measured times when `timings`.
+fn stats_json(stats: &LearnerStats, timings: bool) -> Value {
     let sampling = stats.sampler.sampling;
-    json!({
+    let mut value = json!({
         "distinct_grasps": stats.distinct_grasps,
         "grasp_spread_m2": stats.grasp_spread,
         "valid_demonstrations": stats.valid_demonstrations,
@@ -207,12 +213,15 @@ fn stats_json(stats: &LearnerStats) -> Value {
         "sketch_points": stats.sketch_points,
         "sketch_valid": stats.sketch_valid,
         "sketch_evaluations": stats.sketch_evaluations.total(),
-        "sketch_seconds": stats.sketch_elapsed.as_secs_f64(),
-        "chain_seconds": stats.sampler.elapsed.as_secs_f64(),
-        "evaluating_seconds": stats.evaluating_time.as_secs_f64(),
         "kernel_width": number(stats.kernel_width),
         "scale": number(stats.scale),
-    })
+    });
+    if timings {
+        value["sketch_seconds"] = json!(stats.sketch_elapsed.as_secs_f64());
+        value["chain_seconds"] = json!(stats.sampler.elapsed.as_secs_f64());
+        value["evaluating_seconds"] = json!(stats.evaluating_time.as_secs_f64());
+    }
+    value
 }
 
 fn print_summary(object: &str, args: &LearnArgs, stats: &LearnerStats) {

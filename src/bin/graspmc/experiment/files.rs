@@ -14,9 +14,10 @@ fn c_field(c: f64) -> String {
     if c.is_nan() { String::new() } else { c.to_string() }
 }
 
-/// Writes `runs.csv`, `grasps.csv` and `demonstrations.csv` into `out`.
-pub fn write_all(out: &Path, study: &Study) -> CliResult<()> {
-    let mut runs = Csv::new(&[
+/// Writes `runs.csv` (with each run's `seconds` when `timings`), `grasps.csv` and
+/// `demonstrations.csv` into `out`.
+pub fn write_all(out: &Path, study: &Study, timings: bool) -> CliResult<()> {
+    let mut header = vec![
         "object",
         "method",
         "c",
@@ -31,11 +32,14 @@ pub fn write_all(out: &Path, study: &Study) -> CliResult<()> {
         "evaluations",
         "valid_demonstrations",
         "sketch_valid",
-        "seconds",
-    ]);
+    ];
+    if timings {
+        header.push("seconds");
+    }
+    let mut runs = Csv::new(&header);
     for run in &study.runs {
         let sampling = run.stats.sampler.sampling;
-        runs.row([
+        let mut fields = vec![
             study.objects[run.object].name.to_owned(),
             run.arm.name().to_owned(),
             c_field(run.c),
@@ -50,8 +54,11 @@ pub fn write_all(out: &Path, study: &Study) -> CliResult<()> {
             run.stats.evaluations.total().to_string(),
             run.stats.valid_demonstrations.to_string(),
             run.stats.sketch_valid.to_string(),
-            format!("{:.4}", run.seconds),
-        ]);
+        ];
+        if timings {
+            fields.push(format!("{:.4}", run.seconds));
+        }
+        runs.row(fields);
     }
     write_text(&out.join("runs.csv"), &runs.into_string())?;
 

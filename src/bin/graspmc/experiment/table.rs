@@ -129,8 +129,9 @@ pub fn timing_text(timing: &Timing) -> String {
     text
 }
 
-/// Writes `table.csv` and `table.md` (the table, what it summarises, and the timing).
-pub fn write(out: &Path, study: &Study, table: &Table) -> CliResult<()> {
+/// Writes `table.csv` and `table.md` (the table, what it summarises, and the wall time when
+/// `timings`).
+pub fn write(out: &Path, study: &Study, table: &Table, timings: bool) -> CliResult<()> {
     let mut csv = Csv::new(&[
         "object",
         "method",
@@ -159,12 +160,16 @@ pub fn write(out: &Path, study: &Study, table: &Table) -> CliResult<()> {
         "# Distinct valid grasps learned (Table 2)\n\n{}\nMean ± sample standard deviation of the \
          distinct valid grasps of the post-burn-in chain, with the number of runs in brackets. \
          Kameleon + darting: one run per value of c ({} values, {} to {}), all sharing the \
-         (object, bias) rough sketch. Random walk: one run per seed (it has no c).\n\n{}\n",
+         (object, bias) rough sketch. Random walk: one run per seed (it has no c).\n{}",
         table.markdown(study),
         c_values.len(),
         c_values.iter().cloned().fold(f64::INFINITY, f64::min),
         c_values.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
-        timing_text(&study.timing)
+        if timings {
+            format!("\n{}\n", timing_text(&study.timing))
+        } else {
+            String::new()
+        }
     );
     write_text(&out.join("table.md"), &markdown)
 }
