@@ -246,11 +246,6 @@ typedef int32_t gmc_status;
 #endif // __cplusplus
 
 /**
- * How much the rough sketch knows of valid grasps (DESIGN §4, "The learner").
- */
-typedef struct Bias Bias;
-
-/**
  * A grasp evaluator: built-in, or the caller's callbacks. Shareable: `gmc_evaluator_evaluate`
  * may be called from several threads; callback evaluators run one callback at a time.
  */

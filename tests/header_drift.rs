@@ -30,6 +30,19 @@ fn the_committed_header_is_what_cbindgen_generates() {
         foreign.is_empty(),
         "the header defines names outside the C API's GMC_ prefix (exclude them in cbindgen.toml): {foreign:?}"
     );
+    let foreign_types: Vec<&str> = text
+        .lines()
+        .filter_map(|line| {
+            line.strip_prefix("typedef struct ")
+                .or_else(|| line.strip_prefix("typedef enum "))
+        })
+        .filter_map(|rest| rest.split_whitespace().next())
+        .filter(|name| !name.starts_with("gmc_"))
+        .collect();
+    assert!(
+        foreign_types.is_empty(),
+        "the header declares types outside the C API's gmc_ prefix (exclude them in cbindgen.toml): {foreign_types:?}"
+    );
     let committed = std::fs::read(&header_path).unwrap_or_default();
     assert!(
         committed == generated,
