@@ -1,12 +1,14 @@
 /* Helpers of the bad-input tests (test_bad_input.c, test_bad_callbacks.c, test_hostile_files.c):
  * checks that a refused call names what was wrong and leaves its handles usable, and the small
- * gripper, object and evaluators those tests call with bad arguments. Valid C11. */
+ * object and evaluators those tests call with bad arguments (the gripper comes from
+ * gmc_fixtures.h). Valid C11. */
 #ifndef GMC_BAD_INPUT_H
 #define GMC_BAD_INPUT_H
 
 #include <stdint.h>
 
 #include "gmc_check.h"
+#include "gmc_fixtures.h"
 
 #ifndef GMC_TEST_DATA
 #error "GMC_TEST_DATA must name the ffi-tests/data folder"
@@ -24,13 +26,6 @@
   } while (0)
 
 static const gmc_pose BAD_INPUT_IDENTITY = {{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0, 0.0}};
-
-/* The box gripper of ffi-tests/data. */
-static inline const gmc_gripper *bad_input_gripper(void) {
-  const gmc_gripper *gripper = NULL;
-  CHECK_OK(gmc_gripper_load_urdf(GMC_TEST_DATA "/box_gripper.urdf", NULL, &gripper));
-  return gripper;
-}
 
 /* The tetrahedron of ffi-tests/data. */
 static inline const gmc_object *bad_input_object(void) {

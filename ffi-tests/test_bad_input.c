@@ -899,7 +899,7 @@ static void bad_sampler_input(void) {
 }
 
 int main(void) {
-  gripper = bad_input_gripper();
+  gripper = gmc_fixture_box_gripper();
   object = bad_input_object();
   quality_evaluator = bad_input_quality_evaluator();
   CHECK_OK(gmc_evaluator_new_builtin(gripper, object, NULL, &builtin_evaluator));

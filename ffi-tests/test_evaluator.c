@@ -5,6 +5,7 @@
 #include <stdint.h>
 
 #include "gmc_check.h"
+#include "gmc_fixtures.h"
 
 #ifndef GMC_TEST_DATA
 #error "GMC_TEST_DATA must name the ffi-tests/data folder"
@@ -12,32 +13,9 @@
 
 static const gmc_pose identity = {{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0, 0.0}};
 
-/* A cube of side 0.04 m centred at the origin. */
-static const gmc_object *cube(void) {
-  static const double h = 0.02;
-  double vertices[24];
-  static const uint32_t faces[36] = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
-                                     2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};
-  const gmc_object *object = NULL;
-  int i;
-  for (i = 0; i < 8; i++) {
-    vertices[3 * i + 0] = (i & 1) ? h : -h;
-    vertices[3 * i + 1] = (i & 2) ? h : -h;
-    vertices[3 * i + 2] = (i & 4) ? h : -h;
-  }
-  CHECK_OK(gmc_object_from_triangles(vertices, 8, faces, 12, NULL, &object));
-  return object;
-}
-
-static const gmc_gripper *box_gripper(void) {
-  const gmc_gripper *gripper = NULL;
-  CHECK_OK(gmc_gripper_load_urdf(GMC_TEST_DATA "/box_gripper.urdf", NULL, &gripper));
-  return gripper;
-}
-
 static void builtin_evaluator(void) {
-  const gmc_gripper *gripper = box_gripper();
-  const gmc_object *object = cube();
+  const gmc_gripper *gripper = gmc_fixture_box_gripper();
+  const gmc_object *object = gmc_fixture_cube();
   const gmc_evaluator *evaluator = NULL;
   gmc_object_info info;
   gmc_grasp_result result;
@@ -110,8 +88,8 @@ static void builtin_evaluator(void) {
 }
 
 static void demonstrations(void) {
-  const gmc_gripper *gripper = box_gripper();
-  const gmc_object *object = cube();
+  const gmc_gripper *gripper = gmc_fixture_box_gripper();
+  const gmc_object *object = gmc_fixture_cube();
   const gmc_evaluator *evaluator = NULL;
   gmc_demonstration_options options;
   gmc_demonstration demos[3], again[3];

@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include "gmc_check.h"
+#include "gmc_fixtures.h"
 
 #ifndef GMC_TEST_DATA
 #error "GMC_TEST_DATA must name the ffi-tests/data folder"
@@ -105,28 +106,6 @@ static void count_destroy(void *user_data) {
   destroyed++;
 }
 
-static const gmc_gripper *box_gripper(void) {
-  const gmc_gripper *gripper = NULL;
-  CHECK_OK(gmc_gripper_load_urdf(GMC_TEST_DATA "/box_gripper.urdf", NULL, &gripper));
-  return gripper;
-}
-
-static const gmc_object *cube(void) {
-  static const double h = 0.02;
-  static const uint32_t faces[36] = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
-                                     2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};
-  double vertices[24];
-  const gmc_object *object = NULL;
-  int i;
-  for (i = 0; i < 8; i++) {
-    vertices[3 * i + 0] = (i & 1) ? h : -h;
-    vertices[3 * i + 1] = (i & 2) ? h : -h;
-    vertices[3 * i + 2] = (i & 4) ? h : -h;
-  }
-  CHECK_OK(gmc_object_from_triangles(vertices, 8, faces, 12, NULL, &object));
-  return object;
-}
-
 static const gmc_evaluator *quality_evaluator(void) {
   gmc_quality_callback callback = {sizeof(gmc_quality_callback), NULL, quality_of, count_destroy};
   const gmc_evaluator *evaluator = NULL;
@@ -140,7 +119,7 @@ static const gmc_evaluator *shared_quality;
 static const gmc_gripper *shared_gripper;
 static const gmc_object *shared_cube;
 
-static void gripper_urdf(void) { gmc_gripper_free(box_gripper()); }
+static void gripper_urdf(void) { gmc_gripper_free(gmc_fixture_box_gripper()); }
 
 static void gripper_bundled(void) {
   const gmc_gripper *gripper = NULL;
@@ -166,11 +145,11 @@ static void object_bundled(void) {
   gmc_object_free(object);
 }
 
-static void object_triangles(void) { gmc_object_free(cube()); }
+static void object_triangles(void) { gmc_object_free(gmc_fixture_cube()); }
 
 /* A built-in evaluator that outlives the object it was made from, and evaluates. */
 static void evaluator_builtin(void) {
-  const gmc_object *object = cube();
+  const gmc_object *object = gmc_fixture_cube();
   const gmc_evaluator *evaluator = NULL;
   gmc_grasp_result result;
   gmc_contact contacts[8];
@@ -281,8 +260,8 @@ int main(void) {
   const int instrumented = GMC_UNDER_ASAN || getenv("GMC_TEST_UNDER_VALGRIND") != NULL;
   size_t kind;
   shared_quality = quality_evaluator();
-  shared_gripper = box_gripper();
-  shared_cube = cube();
+  shared_gripper = gmc_fixture_box_gripper();
+  shared_cube = gmc_fixture_cube();
   for (kind = 0; kind < sizeof CYCLE_KINDS / sizeof CYCLE_KINDS[0]; kind++) {
     const cycle *c = &CYCLE_KINDS[kind];
     const long cycles = instrumented ? INSTRUMENTED_CYCLES : c->cycles;

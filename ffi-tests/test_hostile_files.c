@@ -88,7 +88,7 @@ static void check_load(const char *path, const char *name, loader load, gmc_stat
             gmc_status_str(status), (int)expected, reason, message);
     gmc_check_failures++;
   }
-  gmc_gripper_free(bad_input_gripper());
+  gmc_gripper_free(gmc_fixture_box_gripper());
   gmc_object_free(bad_input_object());
 }
 
