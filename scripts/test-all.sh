@@ -72,12 +72,12 @@ cmake_common=(-DGRASPMC_CARGO_TARGET_DIR="$root/target" -DGRASPMC_CARGO_PROFILE=
 step "C/C++ tests with AddressSanitizer and UBSan"
 cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Debug -DGRASPMC_SANITIZE=ON "${cmake_common[@]}" >/dev/null
 cmake --build build/asan -j"$jobs"
-ctest --test-dir build/asan --output-on-failure
+ctest --test-dir build/asan --output-on-failure -j"$jobs"
 
 step "C/C++ tests under valgrind memcheck"
 cmake -S . -B build/valgrind -DCMAKE_BUILD_TYPE=Release -DGRASPMC_VALGRIND=ON "${cmake_common[@]}" >/dev/null
 cmake --build build/valgrind -j"$jobs"
-ctest --test-dir build/valgrind --output-on-failure
+ctest --test-dir build/valgrind --output-on-failure -j"$jobs"
 
 step "install, then build examples-c with find_package(GraspMC) and with pkg-config"
 prefix=$(mktemp -d)
