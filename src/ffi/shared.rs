@@ -11,8 +11,9 @@ use super::error::FfiError;
 
 /// A C handle type whose pointer is an `Arc<Target>` turned into a raw pointer.
 pub(crate) trait SharedHandle: Sized {
-    /// The Rust value behind the handle.
-    type Target;
+    /// The Rust value behind the handle. The header lets callers use these handles from several
+    /// threads at once, so the value must be `Send + Sync`.
+    type Target: Send + Sync;
 
     /// Hands `value` to C.
     fn into_handle(value: Arc<Self::Target>) -> *const Self {
