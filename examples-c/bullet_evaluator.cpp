@@ -1,13 +1,14 @@
 // Grasps evaluated two ways: by graspmc's built-in evaluator (parry) and by a Bullet contact
 // evaluator plugged in through gmc_evaluator_new_contact_callback (bullet_contacts.hpp).
 //
-//   bullet_evaluator GRIPPER.urdf OBJECT.obj|stl FRAME_LINK JOINT:OPEN:CLOSED [JOINT:OPEN:CLOSED ...]
-//   bullet_evaluator                       (the box gripper and bottle of the examples)
+//   bullet_evaluator [--iterations N] GRIPPER.urdf OBJECT.obj|stl FRAME_LINK JOINT:OPEN:CLOSED [JOINT:OPEN:CLOSED ...]
+//   bullet_evaluator [--iterations N]      (the box gripper and bottle of the examples)
 //
 // Each JOINT:OPEN:CLOSED is a finger: a prismatic joint and its values open and closed. The
 // same spec goes to both evaluators. Prints, for a few grasps of the box gripper on the bottle
 // (or, for another gripper and object, grasps from the object's top and sides), the status and
-// quality ε each evaluator gives.
+// quality ε each evaluator gives, then runs the learner on the Bullet evaluator for N
+// iterations (300 unless given).
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -25,6 +26,12 @@ struct Example {
 };
 
 int run(int argc, char **argv) {
+  size_t iterations = 300;
+  if (argc >= 3 && std::string(argv[1]) == "--iterations") {
+    iterations = std::stoul(argv[2]);
+    argc -= 2;
+    argv += 2;
+  }
   std::string urdf = GMC_EXAMPLE_GRIPPER, mesh_path = GMC_EXAMPLE_DATA "/bottle.obj";
   gmc_bullet::GripperSpec spec;
   spec.frame_link = "tcp";
@@ -42,7 +49,7 @@ int run(int argc, char **argv) {
                               std::stod(finger.substr(second + 1))});
     }
   } else if (argc != 1) {
-    std::fprintf(stderr, "usage: bullet_evaluator [GRIPPER.urdf OBJECT.obj FRAME_LINK JOINT:OPEN:CLOSED...]\n");
+    std::fprintf(stderr, "usage: bullet_evaluator [--iterations N] [GRIPPER.urdf OBJECT.obj FRAME_LINK JOINT:OPEN:CLOSED...]\n");
     return 2;
   }
 
@@ -110,7 +117,7 @@ int run(int argc, char **argv) {
   }
 
   // The learner on the Bullet evaluator: five demonstrations found with the built-in evaluator
-  // (and kept only where Bullet agrees they are valid), the weak bias, 300 iterations. Every
+  // (and kept only where Bullet agrees they are valid), the weak bias, `iterations`. Every
   // grasp it learns is checked with the built-in evaluator too.
   gmc_demonstration_options demo_options;
   gmc_bullet::check("gmc_demonstration_options_default", gmc_demonstration_options_default(&demo_options));
@@ -133,7 +140,7 @@ int run(int argc, char **argv) {
   gmc_bullet::check("gmc_learner_new",
                     gmc_learner_new(bullet_evaluator, demos.data(), demos.size(), &options, &learner_handle));
   std::unique_ptr<gmc_learner, void (*)(gmc_learner *)> learner(learner_handle, gmc_learner_free);
-  gmc_bullet::check("gmc_learner_run", gmc_learner_run(learner.get(), 300, nullptr, nullptr));
+  gmc_bullet::check("gmc_learner_run", gmc_learner_run(learner.get(), iterations, nullptr, nullptr));
   size_t count = 0;
   const gmc_status asked = gmc_learner_grasps(learner.get(), nullptr, 0, &count);
   if (asked != GMC_STATUS_BUFFER_TOO_SMALL) throw std::runtime_error("the learner on Bullet learned no grasp");
@@ -146,9 +153,9 @@ int run(int argc, char **argv) {
                       gmc_evaluator_evaluate(builtin, &grasp.pose, &result, nullptr, 0, nullptr, 0));
     confirmed += result.status == GMC_GRASP_VALID;
   }
-  std::printf("learner on the Bullet evaluator: %zu demonstrations, %zu grasps in 300 iterations, "
+  std::printf("learner on the Bullet evaluator: %zu demonstrations, %zu grasps in %zu iterations, "
               "%zu of them valid for the built-in evaluator too\n",
-              demos.size(), count, confirmed);
+              demos.size(), count, iterations, confirmed);
   return 0;
 }
 

@@ -13,6 +13,32 @@ cd "$root"
 jobs=$(nproc 2>/dev/null || echo 2)
 started=$SECONDS
 step() { printf '\n==> %s (%ds)\n' "$*" $((SECONDS - started)); }
+# in_parallel COMMAND...: runs each COMMAND (a shell command line) with its output in a file of
+# its own, $jobs at a time, for steps whose commands each use one core; then prints every
+# output in the order given, and fails if any command failed.
+in_parallel() {
+  local dir status=0 i
+  dir=$(mktemp -d)
+  for i in $(seq 0 $(($# - 1))); do
+    while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n; done
+    (
+      set +e
+      eval "${@:i+1:1}"
+      echo $? >"$dir/$i.status"
+    ) >"$dir/$i.log" 2>&1 &
+  done
+  wait
+  for i in $(seq 0 $(($# - 1))); do
+    printf -- '--- %s\n' "${@:i+1:1}"
+    cat "$dir/$i.log"
+    if [ "$(cat "$dir/$i.status")" != 0 ]; then
+      echo "error: '${*:i+1:1}' failed" >&2
+      status=1
+    fi
+  done
+  rm -rf "$dir"
+  return "$status"
+}
 
 step "system packages"
 # shellcheck source=scripts/system-packages.sh
@@ -33,10 +59,12 @@ need_rust_components
 step "cargo fmt --check"
 cargo fmt --all -- --check
 
-step "cargo clippy"
-cargo clippy --locked --all-targets -- -D warnings
+# One optimised build with debug assertions (the `ci` profile) serves every step below. Clippy
+# takes the same profile so that the build scripts and proc macros it builds serve the tests
+# too (the dev profile optimises them, which made this step three times as long).
+step "cargo clippy (ci profile)"
+cargo clippy --locked --profile ci --all-targets -- -D warnings
 
-# One optimised build with debug assertions (the `ci` profile) serves every step below.
 step "cargo test: unit, integration, header drift, and the long statistical tests (ci profile)"
 cargo test --locked --profile ci -- --include-ignored
 
@@ -46,26 +74,34 @@ cargo build --locked --profile ci --benches --examples
 step "fuzzing: each cargo-fuzz target of fuzz/ for ${GRASPMC_FUZZ_SECONDS:=10} s from its seeds"
 # cargo-fuzz builds with nightly-only flags (sanitizer coverage); RUSTC_BOOTSTRAP=1 lets the
 # stable compiler take them. Here without AddressSanitizer, which makes the build half as long
-# again (2.6 against 4 min on 2 cores): a smoke run; by hand, `cargo fuzz run` uses it. Any
+# again (2.6 against 4 min on 2 cores), and at opt-level 1, which builds in 2.3 min and runs
+# 80-90 % of opt-level 3's executions: a smoke run; by hand, `cargo fuzz run` has ASan and opt-level 3. Any
 # crash, panic, hang (-timeout) or memory blow-up (-rss_limit_mb) fails here and leaves the
 # input in fuzz/artifacts/<target>/: fix the library and commit the input under
 # tests/data/fuzz-regressions/<target>/, which tests/fuzz_regressions.rs replays.
 command -v cargo-fuzz >/dev/null || cargo install --locked cargo-fuzz
 cargo fmt --manifest-path fuzz/Cargo.toml --all -- --check
-fuzz() { (cd fuzz && RUSTC_BOOTSTRAP=1 cargo fuzz "$1" --sanitizer none --codegen-units 16 "${@:2}"); }
+fuzz() {
+  (cd fuzz && CARGO_PROFILE_RELEASE_OPT_LEVEL=1 RUSTC_BOOTSTRAP=1 cargo fuzz "$1" --sanitizer none --codegen-units 16 "${@:2}")
+}
 fuzz build
-fuzz_log=$(mktemp)
-for target in $(cd fuzz && cargo fuzz list); do
-  mkdir -p "fuzz/corpus/$target"
-  if ! fuzz run "$target" "corpus/$target" "seeds/$target" -- -max_total_time="$GRASPMC_FUZZ_SECONDS" \
-    -timeout=10 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 >"$fuzz_log" 2>&1; then
-    tail -n 60 "$fuzz_log" && rm -f "$fuzz_log"
-    echo "error: the fuzz target $target failed; its input is in fuzz/artifacts/$target/" >&2
-    exit 1
+# fuzz_target TARGET: runs one target from its corpus and seeds; libFuzzer uses one core, so
+# the targets run $jobs at a time.
+fuzz_target() {
+  local log
+  log=$(mktemp)
+  mkdir -p "fuzz/corpus/$1"
+  if ! fuzz run "$1" "corpus/$1" "seeds/$1" -- -max_total_time="$GRASPMC_FUZZ_SECONDS" \
+    -timeout=10 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 >"$log" 2>&1; then
+    tail -n 60 "$log" && rm -f "$log"
+    echo "error: the fuzz target $1 failed; its input is in fuzz/artifacts/$1/" >&2
+    return 1
   fi
-  echo "$target: $(grep -oE '^stat::number_of_executed_units: [0-9]+' "$fuzz_log" | grep -oE '[0-9]+$') runs, $(grep -cE '^#[0-9]+.*NEW ' "$fuzz_log") new inputs"
-done
-rm -f "$fuzz_log"
+  echo "$1: $(grep -oE '^stat::number_of_executed_units: [0-9]+' "$log" | grep -oE '[0-9]+$') runs, $(grep -cE '^#[0-9]+.*NEW ' "$log") new inputs"
+  rm -f "$log"
+}
+mapfile -t fuzz_runs < <(cd fuzz && cargo fuzz list | sed 's/^/fuzz_target /')
+in_parallel "${fuzz_runs[@]}"
 
 cmake_common=(-DGRASPMC_CARGO_TARGET_DIR="$root/target" -DGRASPMC_CARGO_PROFILE=ci)
 
@@ -121,14 +157,6 @@ grep -qxF "5 demonstrations (built-in evaluator)" <<<"$dart_run" \
   && grep -qE "^agreement over 300 seeded poses: " <<<"$dart_run" \
   && grep -qE "^learned grasps the built-in evaluator also calls valid: [1-9][0-9]* of " <<<"$dart_run" \
   || { echo "error: dart_evaluator did not compare the evaluators and learn grasps on DART" >&2; exit 1; }
-# The quick examples again under valgrind memcheck, against the installed library: any memory
-# error or definite leak fails. learn_grasps (demonstrations on a real mesh: 250 s under
-# valgrind even for 20 iterations), the DART and the Bullet examples are too slow there; the
-# learner, demonstrations and callback evaluators they drive are covered by the ffi tests above.
-for example in map_grasp evaluate_grasp quality_callback; do
-  valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect \
-    "$prefix/examples/$example" >/dev/null
-done
 export PKG_CONFIG_PATH="$prefix/usr/lib/pkgconfig"
 # shellcheck disable=SC2046 # word splitting of the pkg-config flags is intended
 cc -std=c11 -Wall -Wextra -Werror examples-c/map_grasp.c -o "$prefix/map_grasp_pc" $(pkg-config --cflags --libs graspmc)
@@ -142,13 +170,28 @@ cc -std=c11 -static-libgcc examples-c/map_grasp.c -o "$prefix/map_grasp_static" 
   $(pkg-config --cflags graspmc) "$prefix/usr/lib/libgraspmc.a" $(pkg-config --libs-only-l --static graspmc | sed 's/-lgraspmc//')
 check_lines "$expected_c" "$prefix/map_grasp_static"
 
-step "Bullet contact evaluator example, the learner on it, and its agreement with the built-in one"
+step "the Bullet contact evaluator example and the learner on it"
 bullet_run=$("$prefix/examples/bullet_evaluator")
 echo "$bullet_run"
 grep -qE "^learner on the Bullet evaluator: [1-5] demonstrations, [1-9][0-9]* grasps in 300 iterations" <<<"$bullet_run" \
   || { echo "error: the learner did not learn grasps on the Bullet evaluator" >&2; exit 1; }
-# The two evaluators on 1000 seeded poses: exits 1 below 97 % valid/invalid agreement or 97 %
-# of the both-valid poses with contacts within 1 mm of the other's patch.
-"$prefix/examples/bullet_agreement" --show 0
+
+step "every example under valgrind memcheck, and the Bullet agreement there"
+# Against the installed library: any memory error or definite leak fails. The long examples do
+# less than above (learn_grasps on the pan, whose demonstrations are found quickest, 20
+# iterations; 20 DART poses; 20 Bullet learner iterations): the same calls, a fraction of the
+# time. bullet_agreement runs its 1000 seeded poses only here, and exits 1 below 97 %
+# valid/invalid agreement or 97 % of the both-valid poses with contacts within 1 mm of the
+# other's patch.
+# memcheck EXAMPLE ARGUMENTS...: runs an installed example under memcheck.
+memcheck() {
+  local example=$1
+  shift
+  valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect \
+    "$prefix/examples/$example" "$@"
+}
+in_parallel "memcheck bullet_evaluator --iterations 20" "memcheck bullet_agreement --show 0" \
+  "memcheck dart_evaluator 20" "memcheck learn_grasps pan 20" "memcheck map_grasp" "memcheck evaluate_grasp" \
+  "memcheck quality_callback"
 
 step "done: every step passed in $((SECONDS - started)) s"
