@@ -1,18 +1,20 @@
 // Grasps evaluated two ways: by graspmc's built-in evaluator (parry) and by a Bullet contact
 // evaluator plugged in through gmc_evaluator_new_contact_callback (bullet_contacts.hpp).
 //
-//   bullet_evaluator [--iterations N] GRIPPER.urdf OBJECT.obj|stl FRAME_LINK JOINT:OPEN:CLOSED [JOINT:OPEN:CLOSED ...]
-//   bullet_evaluator [--iterations N]      (the box gripper and bottle of the examples)
+//   bullet_evaluator [--iterations N] [--sketch M] GRIPPER.urdf OBJECT.obj|stl FRAME_LINK JOINT:OPEN:CLOSED...
+//   bullet_evaluator [--iterations N] [--sketch M]     (the box gripper and bottle of the examples)
 //
 // Each JOINT:OPEN:CLOSED is a finger: a prismatic joint and its values open and closed. The
 // same spec goes to both evaluators. Prints, for a few grasps of the box gripper on the bottle
 // (or, for another gripper and object, grasps from the object's top and sides), the status and
-// quality ε each evaluator gives, then runs the learner on the Bullet evaluator for N
-// iterations (300 unless given).
+// quality ε each evaluator gives, then runs the learner on the Bullet evaluator: N iterations
+// (300 unless given) after a rough sketch of M random-walk proposals (the learner's default,
+// 1000, unless given).
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,8 +29,9 @@ struct Example {
 
 int run(int argc, char **argv) {
   size_t iterations = 300;
-  if (argc >= 3 && std::string(argv[1]) == "--iterations") {
-    iterations = std::stoul(argv[2]);
+  std::optional<size_t> sketch_size;  // the learner's default unless given
+  while (argc >= 3 && (std::string(argv[1]) == "--iterations" || std::string(argv[1]) == "--sketch")) {
+    (std::string(argv[1]) == "--iterations" ? iterations : sketch_size.emplace()) = std::stoul(argv[2]);
     argc -= 2;
     argv += 2;
   }
@@ -49,7 +52,7 @@ int run(int argc, char **argv) {
                               std::stod(finger.substr(second + 1))});
     }
   } else if (argc != 1) {
-    std::fprintf(stderr, "usage: bullet_evaluator [--iterations N] [GRIPPER.urdf OBJECT.obj FRAME_LINK JOINT:OPEN:CLOSED...]\n");
+    std::fprintf(stderr, "usage: bullet_evaluator [--iterations N] [--sketch M] [GRIPPER.urdf OBJECT.obj FRAME_LINK JOINT:OPEN:CLOSED...]\n");
     return 2;
   }
 
@@ -136,6 +139,7 @@ int run(int argc, char **argv) {
   gmc_learner_options options;
   gmc_bullet::check("gmc_learner_options_default", gmc_learner_options_default(&options));
   options.bias = GMC_BIAS_WEAK;
+  if (sketch_size) options.sketch_size = *sketch_size;
   gmc_learner *learner_handle = nullptr;
   gmc_bullet::check("gmc_learner_new",
                     gmc_learner_new(bullet_evaluator, demos.data(), demos.size(), &options, &learner_handle));
