@@ -79,6 +79,12 @@ static void error_paths(void) {
   contacts[5].normal[2] = 0.0; /* zero normal */
   CHECK_STATUS(gmc_gws_evaluate(contacts, 6, &params, &out), GMC_STATUS_INVALID_ARGUMENT, "contact 5: normal");
   sphere_contacts(contacts);
+  /* Finite, but 2e154 m from the torque reference: its wrench is past GMC_GWS_MAX_WRENCH_NORM
+   * (found by the gws_evaluate fuzz target, where the rank's SVD never converged). */
+  contacts[1].point[0] = -2.0e154;
+  CHECK_STATUS(gmc_gws_evaluate(contacts, 6, &params, &out), GMC_STATUS_INVALID_ARGUMENT,
+               "contact 1: its wrench is longer than 1e12");
+  sphere_contacts(contacts);
 
   bad = params;
   bad.friction = -0.1;

@@ -135,6 +135,12 @@
 #define GMC_GWS_MAX_WRENCHES 4096
 
 /**
+ * The longest primitive wrench `gmc_gws_evaluate` accepts (a wrench's force has length at
+ * least 1): a contact 10¹² torque scales from the torque reference, or a friction of 10¹².
+ */
+#define GMC_GWS_MAX_WRENCH_NORM 1e12
+
+/**
  * `gmc_learner_options.bias`: a sketch of random-walk proposals, none of them valid.
  */
 #define GMC_BIAS_IMPARTIAL 0
@@ -1587,9 +1593,10 @@ GMC_MUST_USE gmc_status gmc_gws_params_default(struct gmc_gws_params *params);
  * `GMC_STATUS_INVALID_ARGUMENT` names the offending contact index or field: NaN or infinite
  * values, a zero or non-unit normal (beyond 1e-6), negative friction, fewer than 3 cone edges
  * with friction, a non-positive torque scale, an unknown method, more than
- * `GMC_GWS_MAX_WRENCHES` wrenches, a contact whose wrench overflows (finite values whose torque
- * or friction force is too large for a double). `GMC_STATUS_NUMERICAL_ERROR` carries Qhull's
- * message when the hull fails. `*out` is written only on success. Thread-safe; no state.
+ * `GMC_GWS_MAX_WRENCHES` wrenches, a contact whose wrench is longer than
+ * `GMC_GWS_MAX_WRENCH_NORM` (no grasp comes near it; beyond it the hull geometry overflows).
+ * `GMC_STATUS_NUMERICAL_ERROR` carries Qhull's message when the hull fails. `*out` is written
+ * only on success. Thread-safe; no state.
  *
  * # Safety
  * `contacts` is valid for `count` contacts (NULL only with `count = 0`); `params` NULL or a

@@ -42,6 +42,10 @@ pub const GMC_GWS_METHOD_HULL: u32 = 1;
 /// edges, or 1 without friction, + 2 with torsional friction).
 pub const GMC_GWS_MAX_WRENCHES: usize = 4096;
 const _: () = assert!(GMC_GWS_MAX_WRENCHES == quality::MAX_WRENCHES);
+/// The longest primitive wrench `gmc_gws_evaluate` accepts (a wrench's force has length at
+/// least 1): a contact 10¹² torque scales from the torque reference, or a friction of 10¹².
+pub const GMC_GWS_MAX_WRENCH_NORM: f64 = 1e12;
+const _: () = assert!(GMC_GWS_MAX_WRENCH_NORM == quality::MAX_WRENCH_NORM);
 
 /// The friction model and torque normalisation of the Grasp Wrench Space (DESIGN §5).
 #[repr(C)]
@@ -176,9 +180,10 @@ pub unsafe extern "C" fn gmc_gws_params_default(params: *mut gmc_gws_params) -> 
 /// `GMC_STATUS_INVALID_ARGUMENT` names the offending contact index or field: NaN or infinite
 /// values, a zero or non-unit normal (beyond 1e-6), negative friction, fewer than 3 cone edges
 /// with friction, a non-positive torque scale, an unknown method, more than
-/// `GMC_GWS_MAX_WRENCHES` wrenches, a contact whose wrench overflows (finite values whose torque
-/// or friction force is too large for a double). `GMC_STATUS_NUMERICAL_ERROR` carries Qhull's
-/// message when the hull fails. `*out` is written only on success. Thread-safe; no state.
+/// `GMC_GWS_MAX_WRENCHES` wrenches, a contact whose wrench is longer than
+/// `GMC_GWS_MAX_WRENCH_NORM` (no grasp comes near it; beyond it the hull geometry overflows).
+/// `GMC_STATUS_NUMERICAL_ERROR` carries Qhull's message when the hull fails. `*out` is written
+/// only on success. Thread-safe; no state.
 ///
 /// # Safety
 /// `contacts` is valid for `count` contacts (NULL only with `count = 0`); `params` NULL or a

@@ -61,9 +61,9 @@ pub enum GwsError {
         /// The number of wrenches the input would generate (saturated at `usize::MAX`).
         count: usize,
     },
-    /// A wrench of contact `index` has an infinite component or norm: the contact's point is too
-    /// far from the torque reference for the torque scale, or the friction is too large, for
-    /// the wrench to be represented.
+    /// A wrench of contact `index` is longer than
+    /// [`MAX_WRENCH_NORM`](super::MAX_WRENCH_NORM) or not finite: the contact's point is too far
+    /// from the torque reference for the torque scale, or the friction is too large.
     WrenchOverflow {
         /// Index of the contact in the input slice.
         index: usize,
@@ -105,8 +105,9 @@ impl fmt::Display for GwsError {
             ),
             Self::WrenchOverflow { index } => write!(
                 f,
-                "contact {index}: its wrench overflows (the point is too far from torque_reference \
-                 for torque_scale, or the friction is too large)"
+                "contact {index}: its wrench is longer than {:e} (the point is too far from \
+                 torque_reference for torque_scale, or the friction is too large)",
+                super::MAX_WRENCH_NORM
             ),
             Self::Hull(message) => write!(f, "qhull failed: {message}"),
         }

@@ -35,4 +35,4 @@ pub use error::GwsError;
 pub use gws::{BOUNDARY_TOLERANCE, GwsPath, GwsResult, HullStats, evaluate};
 pub use params::{GwsMethod, GwsParams};
 pub use rank::{RANK_TOLERANCE, affine_rank};
-pub use wrench::{Contact, MAX_WRENCHES, NORMAL_TOLERANCE, Wrench, primitive_wrenches};
+pub use wrench::{Contact, MAX_WRENCH_NORM, MAX_WRENCHES, NORMAL_TOLERANCE, Wrench, primitive_wrenches};

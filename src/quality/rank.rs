@@ -9,15 +9,30 @@ use super::Wrench;
 /// that are treated as flat: rank < 6 and ε = 0, for both methods alike, so Qhull never sees them.
 pub const RANK_TOLERANCE: f64 = 1e-9;
 
+/// Coordinates beyond `2^±OUT_OF_RANGE_EXPONENT` are scaled before the rank is taken.
+const OUT_OF_RANGE_EXPONENT: i32 = 256;
+
 /// The affine rank of `wrenches` (0 for fewer than two distinct points, at most 6): the number
 /// of singular values of the centred n×6 wrench matrix above [`RANK_TOLERANCE`] times the
-/// largest.
+/// largest. Any finite coordinates will do: a set whose coordinates reach `2^±256` is first
+/// scaled by a power of two (exactly), since squares of 1e154 overflow and the SVD of an
+/// overflowed matrix never converges. A NaN or infinite coordinate gives 0.
 pub fn affine_rank(wrenches: &[Wrench]) -> u32 {
     if wrenches.len() < 2 {
         return 0;
     }
-    let mean = wrenches.iter().sum::<Wrench>() / wrenches.len() as f64;
-    let centred = DMatrix::from_fn(wrenches.len(), 6, |i, j| wrenches[i][j] - mean[j]);
+    let largest = wrenches.iter().map(|w| w.amax()).fold(0.0, f64::max);
+    if !largest.is_finite() || largest == 0.0 {
+        return 0;
+    }
+    let exponent = largest.log2().round() as i32;
+    let unit = if exponent.abs() >= OUT_OF_RANGE_EXPONENT {
+        2f64.powi(-exponent)
+    } else {
+        1.0
+    };
+    let mean = wrenches.iter().map(|w| w * unit).sum::<Wrench>() / wrenches.len() as f64;
+    let centred = DMatrix::from_fn(wrenches.len(), 6, |i, j| wrenches[i][j] * unit - mean[j]);
     // The singular values of R (QR of the tall matrix) are those of the matrix: a 6×6 SVD.
     let reduced = if wrenches.len() > 6 {
         centred.qr().r()
@@ -57,6 +72,20 @@ mod tests {
             .map(|p| w([p[0], p[1], p[2], p[3], p[4], 3.0]))
             .collect();
         assert_eq!(affine_rank(&flat), 5);
+    }
+
+    #[test]
+    fn coordinates_whose_squares_overflow_or_underflow_keep_their_rank() {
+        // Before the scaling, the SVD of the 1e200 simplex never converged.
+        for size in [1e200, 1e-200, f64::MAX / 4.0] {
+            let mut simplex = vec![w([0.0; 6])];
+            simplex.extend((0..6).map(|k| Wrench::ith(k, size)));
+            assert_eq!(affine_rank(&simplex), 6, "size {size:e}");
+            simplex.pop();
+            assert_eq!(affine_rank(&simplex), 5, "size {size:e}");
+        }
+        assert_eq!(affine_rank(&[w([0.0; 6]), w([f64::NAN; 6])]), 0);
+        assert_eq!(affine_rank(&[w([0.0; 6]), w([f64::INFINITY; 6])]), 0);
     }
 
     #[test]

@@ -16,6 +16,12 @@ pub const MAX_WRENCHES: usize = 4096;
 /// How far from 1 a contact normal's length may be. Accepted normals are normalised before use.
 pub const NORMAL_TOLERANCE: f64 = 1e-6;
 
+/// Longest primitive wrench one evaluation accepts (its force has length at least 1). No grasp
+/// comes near it: it is a contact 10¹² torque scales from the torque reference, or a friction
+/// coefficient of 10¹². Below it the squares and the products of the hull geometry stay far
+/// from overflow; above it they did not (a contact 2e154 m away hung the rank's SVD).
+pub const MAX_WRENCH_NORM: f64 = 1e12;
+
 /// A point contact between a finger and the object.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Contact {
@@ -45,7 +51,7 @@ impl Contact {
 /// The first invalid parameter ([`GwsParams::validate`]), [`GwsError::TooManyWrenches`] above
 /// [`MAX_WRENCHES`], then the first invalid contact: a non-finite point or normal, a normal
 /// whose length is not 1 within [`NORMAL_TOLERANCE`], or [`GwsError::WrenchOverflow`] when a
-/// wrench's norm is not finite.
+/// wrench is longer than [`MAX_WRENCH_NORM`] (or not finite).
 pub fn primitive_wrenches(contacts: &[Contact], params: &GwsParams) -> Result<Vec<Wrench>, GwsError> {
     params.validate()?;
     let count = contacts.len().saturating_mul(params.wrenches_per_contact());
@@ -92,9 +98,9 @@ pub fn primitive_wrenches(contacts: &[Contact], params: &GwsParams) -> Result<Ve
             push(normal, moment + twist);
             push(normal, moment - twist);
         }
-        // Finite inputs can still overflow (a point 1e300 from the reference, ρ = 1e-300):
-        // every later step needs finite norms.
-        if !wrenches[first..].iter().all(|w| w.norm().is_finite()) {
+        // Finite inputs can still overflow (a point 1e300 from the reference, ρ = 1e-300), and
+        // every later step needs squares and products of wrenches that are finite.
+        if !wrenches[first..].iter().all(|w| w.norm() <= MAX_WRENCH_NORM) {
             return Err(GwsError::WrenchOverflow { index });
         }
     }
@@ -176,6 +182,28 @@ mod tests {
             primitive_wrenches(&[contact], &slippery),
             Err(GwsError::WrenchOverflow { index: 0 })
         );
+    }
+
+    #[test]
+    fn wrenches_longer_than_the_bound_are_refused() {
+        // Found by the gws_evaluate fuzz target: a contact 2e154 m from the reference gave
+        // finite wrenches whose squares overflowed, and the rank's SVD never converged.
+        let near = Contact::new(Vector3::new(0.75, 0.0, 0.25), Vector3::new(0.0, 0.0, -1.0));
+        let far = Contact::new(Vector3::new(-2.0e154, 0.0, 0.0), Vector3::new(1.0, 0.0, 0.0));
+        assert_eq!(
+            primitive_wrenches(&[near, far], &params(0.5, 8)),
+            Err(GwsError::WrenchOverflow { index: 1 })
+        );
+        // At the bound's edge: an arm of 1e11 torque scales is accepted, 1e13 is not.
+        for (arm, accepted) in [(1e11, true), (1e13, false)] {
+            let contact = Contact::new(Vector3::new(arm, 0.0, 0.0), Vector3::new(0.0, 1.0, 0.0));
+            assert_eq!(
+                primitive_wrenches(&[contact], &params(0.5, 8)).is_ok(),
+                accepted,
+                "arm {arm}"
+            );
+        }
+        assert!(primitive_wrenches(&[near], &params(1e13, 8)).is_err());
     }
 
     #[test]
