@@ -2,7 +2,8 @@
 # Runs every test of graspmc: formatting and lints, the Rust tests (with the header drift
 # check), a short bounded run of each fuzz target, the C/C++ tests under ctest with
 # AddressSanitizer and again under valgrind, and a consumer project built against the installed
-# package with find_package and pkg-config (examples-c, the DART evaluator included).
+# package with find_package and pkg-config (examples-c, the DART and Bullet evaluators
+# included), whose examples then run under valgrind too.
 #
 # On a fresh Debian machine with only the Rust toolchain it first installs what is missing
 # (apt-get as root, or through sudo), Bullet for the Bullet example included.
@@ -82,14 +83,15 @@ step "fuzzing: each cargo-fuzz target of fuzz/ for ${GRASPMC_FUZZ_SECONDS:=10} s
 # cargo-fuzz builds with nightly-only flags (sanitizer coverage); RUSTC_BOOTSTRAP=1 lets the
 # stable compiler take them. Here without AddressSanitizer, which makes the build half as long
 # again (2.6 against 4 min on 2 cores), and at opt-level 1, which builds in 2.3 min and runs
-# 80-90 % of opt-level 3's executions: a smoke run; by hand, `cargo fuzz run` has ASan and opt-level 3. Any
-# crash, panic, hang (-timeout) or memory blow-up (-rss_limit_mb) fails here and leaves the
-# input in fuzz/artifacts/<target>/: fix the library and commit the input under
+# 80-90 % of opt-level 3's executions: a smoke run; by hand, `cargo fuzz run` has ASan and
+# opt-level 3. Any crash, panic, hang (-timeout) or memory blow-up (-rss_limit_mb) fails here
+# and leaves the input in fuzz/artifacts/<target>/: fix the library and commit the input under
 # tests/data/fuzz-regressions/<target>/, which tests/fuzz_regressions.rs replays.
 command -v cargo-fuzz >/dev/null || cargo install --locked cargo-fuzz
 cargo fmt --manifest-path fuzz/Cargo.toml --all -- --check
 fuzz() {
-  (cd fuzz && CARGO_PROFILE_RELEASE_OPT_LEVEL=1 RUSTC_BOOTSTRAP=1 cargo fuzz "$1" --sanitizer none --codegen-units 16 "${@:2}")
+  (cd fuzz && CARGO_PROFILE_RELEASE_OPT_LEVEL=1 RUSTC_BOOTSTRAP=1 \
+    cargo fuzz "$1" --sanitizer none --codegen-units 16 "${@:2}")
 }
 fuzz build
 # fuzz_target TARGET: runs one target from its corpus and seeds; libFuzzer uses one core, so
@@ -186,9 +188,9 @@ grep -qE "^learner on the Bullet evaluator: [1-5] demonstrations, [1-9][0-9]* gr
 step "every example under valgrind memcheck, and the Bullet agreement there"
 # Against the installed library: any memory error or definite leak fails. The learners run 20
 # iterations here (learn_grasps on the pan, whose demonstrations are found quickest; the Bullet
-# one after a sketch of 100 proposals): the same calls, a fraction of the time. bullet_agreement runs its 1000 seeded poses only here, and
-# exits 1 below 97 % valid/invalid agreement or 97 % of the both-valid poses with contacts
-# within 1 mm of the other's patch.
+# one after a sketch of 100 proposals): the same calls, a fraction of the time.
+# bullet_agreement runs its 1000 seeded poses only here, and exits 1 below 97 % valid/invalid
+# agreement or 97 % of the both-valid poses with contacts within 1 mm of the other's patch.
 # memcheck EXAMPLE ARGUMENTS...: runs an installed example under memcheck.
 memcheck() {
   local example=$1
