@@ -82,8 +82,8 @@ pub struct ExperimentArgs {
     #[arg(long, value_name = "DIR", default_value = "results")]
     out: PathBuf,
     /// Also write the measured times (the `seconds` of every run in runs.csv, the wall time in
-    /// table.md); without them the same seed writes the same bytes on every machine and thread
-    /// count. They are printed either way.
+    /// table.md); without them the same seed writes the same bytes run after run, whatever the
+    /// thread count (on another CPU, see the README). They are printed either way.
     #[arg(long)]
     timings: bool,
 }

@@ -62,8 +62,8 @@ pub struct LearnArgs {
     #[arg(long, value_name = "PATH", default_value = "grasps.json")]
     json: PathBuf,
     /// Also write the measured times into the JSON (`sketch_seconds`, `chain_seconds`,
-    /// `evaluating_seconds`); without them the same seed writes the same bytes on every
-    /// machine. They are printed either way.
+    /// `evaluating_seconds`); without them the same seed writes the same bytes run after run
+    /// (on another CPU, see the README). They are printed either way.
     #[arg(long)]
     timings: bool,
 }
