@@ -95,13 +95,15 @@ fuzz() {
 }
 fuzz build
 # fuzz_target TARGET: runs one target from its corpus and seeds; libFuzzer uses one core, so
-# the targets run $jobs at a time.
+# the targets run $jobs at a time. Its random seed is fixed (GRASPMC_FUZZ_SEED, 1), so that a
+# failure here comes back on the next run; 0 lets libFuzzer pick one.
 fuzz_target() {
   local log
   log=$(mktemp)
   mkdir -p "fuzz/corpus/$1"
   if ! fuzz run "$1" "corpus/$1" "seeds/$1" -- -max_total_time="$GRASPMC_FUZZ_SECONDS" \
-    -timeout=10 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 >"$log" 2>&1; then
+    -seed="${GRASPMC_FUZZ_SEED:-1}" -timeout=10 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 \
+    >"$log" 2>&1; then
     tail -n 60 "$log" && rm -f "$log"
     echo "error: the fuzz target $1 failed; its input is in fuzz/artifacts/$1/" >&2
     return 1
