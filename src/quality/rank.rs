@@ -21,8 +21,11 @@ pub fn affine_rank(wrenches: &[Wrench]) -> u32 {
     if wrenches.len() < 2 {
         return 0;
     }
+    if !wrenches.iter().flatten().all(|c| c.is_finite()) {
+        return 0;
+    }
     let largest = wrenches.iter().map(|w| w.amax()).fold(0.0, f64::max);
-    if !largest.is_finite() || largest == 0.0 {
+    if largest == 0.0 {
         return 0;
     }
     let exponent = largest.log2().round() as i32;
@@ -86,6 +89,11 @@ mod tests {
         }
         assert_eq!(affine_rank(&[w([0.0; 6]), w([f64::NAN; 6])]), 0);
         assert_eq!(affine_rank(&[w([0.0; 6]), w([f64::INFINITY; 6])]), 0);
+        let one_nan = w([1.0, f64::NAN, 0.0, 0.0, 0.0, 0.0]);
+        assert_eq!(
+            affine_rank(&[w([0.0; 6]), one_nan, w([0.0, 0.0, 2.0, 0.0, 0.0, 0.0])]),
+            0
+        );
     }
 
     #[test]
