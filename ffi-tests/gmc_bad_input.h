@@ -43,14 +43,7 @@ static inline int32_t bad_input_unit_quality(void *user_data, const gmc_pose *gr
 
 /* An evaluator that finds every grasp valid with quality 1 (fast, and no state). */
 static inline const gmc_evaluator *bad_input_quality_evaluator(void) {
-  gmc_quality_callback callback;
-  const gmc_evaluator *evaluator = NULL;
-  callback.struct_size = sizeof callback;
-  callback.user_data = NULL;
-  callback.evaluate = bad_input_unit_quality;
-  callback.destroy = NULL;
-  CHECK_OK(gmc_evaluator_new_quality_callback(&callback, &evaluator));
-  return evaluator;
+  return gmc_fixture_quality_evaluator(bad_input_unit_quality, NULL, NULL);
 }
 
 /* Good calls on each kind of handle, to check that a refused call left it usable. */

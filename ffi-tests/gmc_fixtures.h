@@ -1,5 +1,6 @@
-/* Fixtures shared by the graspmc C tests: the box gripper of data/ and a cube built from
- * triangles. Valid C11 and C++17; failures are counted by gmc_check.h. */
+/* Fixtures shared by the graspmc C tests: the box gripper of data/, a cube built from
+ * triangles, and quality-callback evaluators. Valid C11 and C++17; failures are counted by
+ * gmc_check.h. */
 #ifndef GMC_FIXTURES_H
 #define GMC_FIXTURES_H
 
@@ -29,6 +30,19 @@ static inline const gmc_object *gmc_fixture_cube(void) {
   }
   CHECK_OK(gmc_object_from_triangles(vertices, 8, faces, 12, NULL, &object));
   return object;
+}
+
+/* An evaluator over the caller's quality function `evaluate` (`destroy` may be NULL). */
+static inline const gmc_evaluator *gmc_fixture_quality_evaluator(
+    int32_t (*evaluate)(void *, const gmc_pose *, double *), void *user_data, void (*destroy)(void *)) {
+  gmc_quality_callback callback;
+  const gmc_evaluator *evaluator = NULL;
+  callback.struct_size = sizeof callback;
+  callback.user_data = user_data;
+  callback.evaluate = evaluate;
+  callback.destroy = destroy;
+  CHECK_OK(gmc_evaluator_new_quality_callback(&callback, &evaluator));
+  return evaluator;
 }
 
 #endif

@@ -62,17 +62,6 @@ static int32_t scripted_quality(void *user_data, const gmc_pose *grasp, double *
   return scripted_value(current((script *)user_data), 1.0, quality);
 }
 
-static const gmc_evaluator *quality_evaluator(script *state) {
-  gmc_quality_callback callback;
-  const gmc_evaluator *evaluator = NULL;
-  callback.struct_size = sizeof callback;
-  callback.user_data = state;
-  callback.evaluate = scripted_quality;
-  callback.destroy = NULL;
-  CHECK_OK(gmc_evaluator_new_quality_callback(&callback, &evaluator));
-  return evaluator;
-}
-
 /* `evaluate` fails naming `needle` while `state` misbehaves as `mode`; then works. */
 static void check_bad_evaluation(const gmc_evaluator *evaluator, script *state, behaviour mode, const char *needle) {
   gmc_grasp_result result;
@@ -105,7 +94,7 @@ static int32_t cancel_after_three(void *user_data, const gmc_learner_progress *p
 
 static void bad_quality_callbacks(void) {
   script state = {BEHAVE, 0, 0};
-  const gmc_evaluator *evaluator = quality_evaluator(&state);
+  const gmc_evaluator *evaluator = gmc_fixture_quality_evaluator(scripted_quality, &state, NULL);
   gmc_learner_options options = small_options();
   gmc_learner *learner = NULL;
   gmc_learner_statistics stats;

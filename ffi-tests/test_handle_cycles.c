@@ -107,10 +107,7 @@ static void count_destroy(void *user_data) {
 }
 
 static const gmc_evaluator *quality_evaluator(void) {
-  gmc_quality_callback callback = {sizeof(gmc_quality_callback), NULL, quality_of, count_destroy};
-  const gmc_evaluator *evaluator = NULL;
-  CHECK_OK(gmc_evaluator_new_quality_callback(&callback, &evaluator));
-  return evaluator;
+  return gmc_fixture_quality_evaluator(quality_of, NULL, count_destroy);
 }
 
 /* The handles the cycles share (made once): an evaluator for the learners, the box gripper

@@ -6,6 +6,7 @@
 #include <stdint.h>
 
 #include "gmc_check.h"
+#include "gmc_fixtures.h"
 
 /* Two regions of valid grasps: within 2 cm and 0.3 rad of two poses. */
 static const gmc_pose HANDLES[2] = {
@@ -38,14 +39,7 @@ static int32_t two_regions(void *user_data, const gmc_pose *grasp, double *quali
 static void count_destroy(void *user_data) { ((quality_state *)user_data)->destroyed++; }
 
 static const gmc_evaluator *make_evaluator(quality_state *state) {
-  gmc_quality_callback callback;
-  const gmc_evaluator *evaluator = NULL;
-  callback.struct_size = sizeof callback;
-  callback.user_data = state;
-  callback.evaluate = two_regions;
-  callback.destroy = count_destroy;
-  CHECK_OK(gmc_evaluator_new_quality_callback(&callback, &evaluator));
-  return evaluator;
+  return gmc_fixture_quality_evaluator(two_regions, state, count_destroy);
 }
 
 /* Demonstrations a few millimetres from the region centres. */
