@@ -23,10 +23,12 @@ function(graspmc_add_ffi_test name source library)
   target_compile_options(${name} PRIVATE ${_warnings} ${_sanitize_flags})
   target_link_options(${name} PRIVATE ${_sanitize_flags})
   target_link_libraries(${name} PRIVATE ${library} m)
-  # GMC_HOSTILE_DATA: the hostile-file corpus shared with the Rust tests; GMC_TEST_SCRATCH: a
-  # folder for the files a test generates (each test names its own).
+  # GMC_HOSTILE_DATA: the hostile-file corpus shared with the Rust tests; GMC_SHARED_DATA: the
+  # real grippers and objects beside the repository; GMC_TEST_SCRATCH: a folder for the files a
+  # test generates (each test names its own).
   target_compile_definitions(${name} PRIVATE GMC_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                              GMC_HOSTILE_DATA="${PROJECT_SOURCE_DIR}/tests/data/hostile"
+                                             GMC_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
                                              GMC_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}")
   if(GRASPMC_VALGRIND)
     add_test(NAME ${name}

@@ -513,7 +513,8 @@ typedef struct gmc_demonstration_options {
    */
   size_t count;
   /**
-   * The gripper's approach axis in its own frame.
+   * The gripper's approach axis in its own frame; all zero (the default) takes the
+   * approach axis of the built-in evaluator's gripper spec (+z for callback evaluators).
    */
   double approach_axis[3];
   /**
@@ -599,9 +600,10 @@ typedef struct gmc_closing_joint {
  * How to load a gripper: mesh search paths and the grasp spec.
  *
  * The spec comes from, in this order: `closing_joints` when `closing_joint_count > 0` (with
- * `frame_link` and `approach_axis`), else the TOML sidecar `spec_path` when not NULL, else the
- * default of a prismatic parallel-jaw gripper (each prismatic joint a finger, the TCP-like
- * link as frame, approach +z).
+ * `frame_link`, `approach_axis` and `frame_origin`), else the TOML sidecar `spec_path` when
+ * not NULL, else the spec inferred from the URDF (fingers as the chains that leave the palm,
+ * each joint's closing direction, a TCP-like link or a frame between the fingertips, the
+ * approach axis from the palm into the fingers; `gmc_gripper_spec_toml` shows it).
  */
 typedef struct gmc_gripper_options {
   /**
@@ -636,6 +638,10 @@ typedef struct gmc_gripper_options {
    * Number of `closing_joints`; 0 = no inline spec.
    */
   size_t closing_joint_count;
+  /**
+   * The gripper frame of an inline spec in its `frame_link`'s frame (identity by default).
+   */
+  struct gmc_pose frame_origin;
 } gmc_gripper_options;
 
 /**
@@ -724,6 +730,47 @@ typedef struct gmc_collision_shape {
    */
   size_t mesh_triangle_count;
 } gmc_collision_shape;
+
+/**
+ * The grasp spec of a gripper, as `gmc_gripper_spec` reports it.
+ */
+typedef struct gmc_grasp_spec_info {
+  /**
+   * Index of the frame link (see `gmc_gripper_link_name`).
+   */
+  size_t frame_link;
+  /**
+   * The gripper frame in the frame link's frame (identity unless the spec moves it, as an
+   * inferred spec does for a gripper without a TCP-like link).
+   */
+  struct gmc_pose frame_origin;
+  /**
+   * The approach direction in the gripper frame, unit length.
+   */
+  double approach_axis[3];
+  /**
+   * Number of fingers.
+   */
+  size_t finger_count;
+} gmc_grasp_spec_info;
+
+/**
+ * One joint a finger drives, as `gmc_gripper_finger_joints` reports it.
+ */
+typedef struct gmc_finger_joint {
+  /**
+   * Index of the joint (see `gmc_gripper_joint`).
+   */
+  size_t joint;
+  /**
+   * Its value with the gripper open.
+   */
+  double open;
+  /**
+   * Its value with the finger fully closed.
+   */
+  double closed;
+} gmc_finger_joint;
 
 /**
  * The quality of a contact set.
@@ -1384,7 +1431,7 @@ gmc_status gmc_evaluator_evaluate(const struct gmc_evaluator *evaluator,
 
 /**
  * Fills `options` with the defaults of `gmc_demonstrate`: 5 demonstrations 2 cm apart, seed
- * 0, approach +z, tilts up to 40° in 2 rings of 6, 8 rolls, depths −2 to +1 cm in 4 steps, up
+ * 0, the gripper's approach axis (all zero), tilts up to 40° in 2 rings of 6, 8 rolls, depths −2 to +1 cm in 4 steps, up
  * to 400 surface points.
  *
  * # Safety
@@ -1415,8 +1462,8 @@ gmc_status gmc_demonstrate(const struct gmc_evaluator *evaluator,
                            size_t *out_count);
 
 /**
- * Fills `options` with the defaults: no search paths, no spec (the parallel-jaw default),
- * approach axis +z, and `struct_size`.
+ * Fills `options` with the defaults: no search paths, no spec (the inferred one), approach
+ * axis +z and an identity frame origin for an inline spec, and `struct_size`.
  *
  * # Safety
  * `options` is NULL or valid for writing one `gmc_gripper_options`.
@@ -1575,6 +1622,105 @@ gmc_status gmc_gripper_collision_mesh(const struct gmc_gripper *gripper,
                                       size_t triangle_capacity,
                                       size_t *out_vertex_count,
                                       size_t *out_triangle_count);
+
+/**
+ * Writes the grasp spec in use into `*out`: the spec given at load, or the one inferred from
+ * the URDF. `*out` is written only on success.
+ *
+ * # Safety
+ * `gripper` is NULL or a live handle; `out` NULL or valid for one `gmc_grasp_spec_info`.
+ */
+GMC_MUST_USE
+gmc_status gmc_gripper_spec(const struct gmc_gripper *gripper,
+                            struct gmc_grasp_spec_info *out);
+
+/**
+ * Copies the name of finger `finger` into `buffer`, as `gmc_gripper_link_name` does for links.
+ *
+ * # Safety
+ * As `gmc_gripper_link_name`.
+ */
+GMC_MUST_USE
+gmc_status gmc_gripper_finger_name(const struct gmc_gripper *gripper,
+                                   size_t finger,
+                                   char *buffer,
+                                   size_t capacity,
+                                   size_t *out_length);
+
+/**
+ * Copies the joints finger `finger` drives, with their open and closed values, into `joints`
+ * (room for `capacity`) and their number into `*out_count`, following the array convention of
+ * `gmc_gripper_link_collisions`. Mimic joints that follow a joint of the finger move with it
+ * and are not listed. `GMC_STATUS_INVALID_ARGUMENT` for a finger out of range.
+ *
+ * # Safety
+ * `gripper` is NULL or a live handle; `joints` NULL (with capacity 0) or valid for `capacity`
+ * `gmc_finger_joint`s; `out_count` NULL or valid for one `size_t`.
+ */
+GMC_MUST_USE
+gmc_status gmc_gripper_finger_joints(const struct gmc_gripper *gripper,
+                                     size_t finger,
+                                     struct gmc_finger_joint *joints,
+                                     size_t capacity,
+                                     size_t *out_count);
+
+/**
+ * Copies the grasp spec in use as TOML text (the sidecar format `gmc_gripper_options.spec_path`
+ * reads; an inferred spec written out to edit) into `buffer`, as `gmc_gripper_link_name`
+ * does for names.
+ *
+ * # Safety
+ * As `gmc_gripper_link_name`.
+ */
+GMC_MUST_USE
+gmc_status gmc_gripper_spec_toml(const struct gmc_gripper *gripper,
+                                 char *buffer,
+                                 size_t capacity,
+                                 size_t *out_length);
+
+/**
+ * Every joint value of the gripper with its fingers closed by `closure` (`finger_count`
+ * values, one per finger, each in [0, 1]: 0 open, 1 fully closed): the fingers' joints
+ * interpolated, mimic joints of no finger following their leaders, the others at rest.
+ * Copied into `values` (room for `capacity`, one per joint) with their number into
+ * `*out_count`, following the array convention of `gmc_gripper_link_collisions`.
+ * `GMC_STATUS_INVALID_ARGUMENT` when `finger_count` is not the finger count or a closure is
+ * outside [0, 1].
+ *
+ * # Safety
+ * `gripper` is NULL or a live handle; `closure` valid for `finger_count` doubles (NULL with
+ * 0); `values` NULL (with capacity 0) or valid for `capacity` doubles; `out_count` NULL or
+ * valid for one `size_t`.
+ */
+GMC_MUST_USE
+gmc_status gmc_gripper_joint_values(const struct gmc_gripper *gripper,
+                                    const double *closure,
+                                    size_t finger_count,
+                                    double *values,
+                                    size_t capacity,
+                                    size_t *out_count);
+
+/**
+ * The pose of every link in the gripper frame for the joint values `joint_values` (one per
+ * joint, `joint_count` of them, used as given: mimic relations are not applied, so pass the
+ * values of `gmc_gripper_joint_values` for a closure of the fingers; fixed joints ignore
+ * theirs). Copied into `poses` (room for `capacity`, one per link, in link order) with their
+ * number into `*out_count`, following the array convention of `gmc_gripper_link_collisions`.
+ * `GMC_STATUS_INVALID_ARGUMENT` when `joint_count` is not the joint count or a value is not
+ * finite.
+ *
+ * # Safety
+ * `gripper` is NULL or a live handle; `joint_values` valid for `joint_count` doubles (NULL
+ * with 0); `poses` NULL (with capacity 0) or valid for `capacity` `gmc_pose`s; `out_count`
+ * NULL or valid for one `size_t`.
+ */
+GMC_MUST_USE
+gmc_status gmc_gripper_link_poses(const struct gmc_gripper *gripper,
+                                  const double *joint_values,
+                                  size_t joint_count,
+                                  struct gmc_pose *poses,
+                                  size_t capacity,
+                                  size_t *out_count);
 
 /**
  * Fills `params` with the defaults: μ = 0.5, 8 cone edges, torque reference at the origin,

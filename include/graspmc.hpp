@@ -60,6 +60,10 @@ using ObjectOptions = gmc_object_options;
 using ObjectInfo = gmc_object_info;
 /// A joint of a gripper (see gmc_joint_info).
 using JointInfo = gmc_joint_info;
+/// The grasp spec of a gripper (see gmc_grasp_spec_info).
+using GraspSpecInfo = gmc_grasp_spec_info;
+/// A joint a finger drives (see gmc_finger_joint).
+using FingerJoint = gmc_finger_joint;
 /// Settings of the built-in evaluator (see gmc_evaluator_options).
 using EvaluatorOptions = gmc_evaluator_options;
 /// The verdict of one grasp evaluation (see gmc_grasp_result).
@@ -179,6 +183,19 @@ struct CallbackHolder {
 template <typename Function>
 void require_callable(const Function &function, const char *what) {
   if (!function) throw Error(GMC_STATUS_NULL_POINTER, std::string(what) + " is an empty std::function");
+}
+
+/// Reads an array through a C copy function `copy(items, capacity, &count)` with the
+/// buffer-too-small protocol.
+template <typename Item, typename Copy>
+std::vector<Item> copy_array(Copy &&copy) {
+  std::size_t count = 0;
+  const gmc_status status = copy(nullptr, 0, &count);
+  if (status == GMC_STATUS_OK && count == 0) return {};
+  if (status != GMC_STATUS_BUFFER_TOO_SMALL) check(status);
+  std::vector<Item> items(count);
+  check(copy(items.data(), items.size(), &count));
+  return items;
 }
 
 /// Reads a string through a C copy function with the buffer-too-small protocol.
@@ -330,7 +347,7 @@ struct ClosingJoint {
 
 /// How to load a gripper (gmc_gripper_options with owned strings). Empty fields mean what the
 /// NULL / zero C fields mean: the spec is `closing_joints` when not empty, else the TOML file
-/// `spec_path` when not empty, else the parallel-jaw default.
+/// `spec_path` when not empty, else the spec inferred from the URDF.
 struct GripperOptions {
   /// Folders searched for `package://` and relative mesh URIs after the URDF's folder.
   std::vector<std::string> search_paths;
@@ -342,6 +359,8 @@ struct GripperOptions {
   std::array<double, 3> approach_axis{{0.0, 0.0, 1.0}};
   /// The joints of an inline spec; empty = no inline spec.
   std::vector<ClosingJoint> closing_joints;
+  /// The gripper frame of an inline spec in its frame link's frame.
+  Pose frame_origin{{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0, 0.0}};
 };
 
 /// A gripper loaded from URDF: immutable, shareable between threads (a gmc_gripper).
@@ -384,6 +403,7 @@ class Gripper : public detail::UniqueHandle<const gmc_gripper, gmc_gripper_free>
     for (std::size_t i = 0; i < 3; i++) c_options.approach_axis[i] = options.approach_axis[i];
     c_options.closing_joints = joints.data();
     c_options.closing_joint_count = joints.size();
+    c_options.frame_origin = options.frame_origin;
     const gmc_gripper *handle = nullptr;
     detail::check(gmc_gripper_load_urdf(path.c_str(), &c_options, &handle));
     return Gripper(handle);
@@ -429,6 +449,51 @@ class Gripper : public detail::UniqueHandle<const gmc_gripper, gmc_gripper_free>
     JointInfo info;
     detail::check(gmc_gripper_joint(get(), index, &info));
     return info;
+  }
+
+  /// The grasp spec in use, given or inferred (gmc_gripper_spec).
+  [[nodiscard]] GraspSpecInfo spec() const {
+    GraspSpecInfo info;
+    detail::check(gmc_gripper_spec(get(), &info));
+    return info;
+  }
+
+  /// The grasp spec in use as TOML text, to edit and load again (gmc_gripper_spec_toml).
+  [[nodiscard]] std::string spec_toml() const {
+    return detail::copy_string([&](char *buffer, std::size_t capacity, std::size_t *length) {
+      return gmc_gripper_spec_toml(get(), buffer, capacity, length);
+    });
+  }
+
+  /// The name of finger `index`; Error with GMC_STATUS_INVALID_ARGUMENT out of range.
+  [[nodiscard]] std::string finger_name(std::size_t index) const {
+    return detail::copy_string([&](char *buffer, std::size_t capacity, std::size_t *length) {
+      return gmc_gripper_finger_name(get(), index, buffer, capacity, length);
+    });
+  }
+
+  /// The joints finger `index` drives with their open and closed values
+  /// (gmc_gripper_finger_joints).
+  [[nodiscard]] std::vector<FingerJoint> finger_joints(std::size_t index) const {
+    return detail::copy_array<FingerJoint>([&](FingerJoint *joints, std::size_t capacity, std::size_t *count) {
+      return gmc_gripper_finger_joints(get(), index, joints, capacity, count);
+    });
+  }
+
+  /// Every joint value with the fingers closed by `closure`, one per finger in [0, 1]
+  /// (gmc_gripper_joint_values).
+  [[nodiscard]] std::vector<double> joint_values(const std::vector<double> &closure) const {
+    return detail::copy_array<double>([&](double *values, std::size_t capacity, std::size_t *count) {
+      return gmc_gripper_joint_values(get(), closure.data(), closure.size(), values, capacity, count);
+    });
+  }
+
+  /// The pose of every link in the gripper frame for one value per joint, as given
+  /// (gmc_gripper_link_poses).
+  [[nodiscard]] std::vector<Pose> link_poses(const std::vector<double> &joint_values) const {
+    return detail::copy_array<Pose>([&](Pose *poses, std::size_t capacity, std::size_t *count) {
+      return gmc_gripper_link_poses(get(), joint_values.data(), joint_values.size(), poses, capacity, count);
+    });
   }
 };
 

@@ -266,6 +266,67 @@ fn inspect_describes_the_bundled_gripper_and_objects() {
     assert!(plate.contains("warnings: none"), "{plate}");
 }
 
+/// A real revolute, mimic-coupled gripper with no spec file: `inspect` prints the inferred spec
+/// and writes it as TOML, which loads back through `--spec` to the same gripper.
+#[test]
+fn inspect_writes_the_inferred_spec_of_a_real_gripper_to_edit() {
+    let urdf = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data/grippers/robotiq_2f_85/robotiq_2f_85.urdf");
+    assert!(
+        urdf.is_file(),
+        "the real grippers are needed at {}",
+        urdf.display()
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("robotiq.toml");
+    let inferred = graspmc_ok(&[
+        "inspect",
+        "gripper",
+        "--gripper",
+        path_arg(&urdf),
+        "--write-spec",
+        path_arg(&spec),
+    ]);
+    for expected in [
+        "frame link `robotiq_arg2f_base_link`, frame origin xyz (0.0000, 0.0000, 0.1303)",
+        "left_outer_knuckle: closes finger_joint 0 -> 0.8",
+        "right_inner_finger_joint 0 -> -0.8",
+        "grasp spec written to",
+    ] {
+        assert!(
+            inferred.contains(expected),
+            "missing {expected:?} in:\n{inferred}"
+        );
+    }
+    let text = std::fs::read_to_string(&spec).unwrap();
+    assert!(text.starts_with("# Grasp spec of "), "{text}");
+    let reloaded = graspmc_ok(&[
+        "inspect",
+        "gripper",
+        "--gripper",
+        path_arg(&urdf),
+        "--spec",
+        path_arg(&spec),
+    ]);
+    assert_eq!(
+        reloaded,
+        inferred
+            .lines()
+            .filter(|line| !line.starts_with("grasp spec written"))
+            .map(|l| format!("{l}\n"))
+            .collect::<String>()
+    );
+    let stdout = graspmc_ok(&[
+        "inspect",
+        "gripper",
+        "--gripper",
+        path_arg(&urdf),
+        "--write-spec",
+        "-",
+    ]);
+    assert_eq!(stdout, text);
+}
+
 #[test]
 #[cfg_attr(debug_assertions, ignore = "demonstrates and learns: run in release")]
 fn demos_then_learn_write_outputs_that_agree_with_the_library() {

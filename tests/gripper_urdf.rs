@@ -115,7 +115,7 @@ fn robotiq_millimetre_meshes_are_scaled_to_metres() {
 #[test]
 fn the_shipped_specs_fit_their_grippers() {
     let Some(data) = shared_data() else { return };
-    for name in ["franka_hand", "robotiq_2f_85", "wsg_50", "barrett_bh282"] {
+    for name in GRIPPERS {
         let gripper =
             Gripper::from_urdf_file(&urdf_path(&data, name), Some(spec(name)), &UrdfOptions::default())
                 .unwrap_or_else(|error| panic!("{name}: {error}"));
@@ -139,7 +139,7 @@ fn the_shipped_specs_fit_their_grippers() {
 }
 
 #[test]
-fn prismatic_grippers_get_a_default_spec() {
+fn prismatic_grippers_get_their_spec_inferred() {
     let Some(data) = shared_data() else { return };
     let franka =
         Gripper::from_urdf_file(&urdf_path(&data, "franka_hand"), None, &UrdfOptions::default()).unwrap();
@@ -159,14 +159,11 @@ fn prismatic_grippers_get_a_default_spec() {
     );
     assert!(franka.fingers().iter().all(|finger| finger.is_linear));
     let wsg = Gripper::from_urdf_file(&urdf_path(&data, "wsg_50"), None, &UrdfOptions::default()).unwrap();
-    // The shipped WSG spec says what the default finds (finger names aside).
+    // The shipped WSG spec says what the inference finds (finger names and frame origin aside).
     let shipped = spec("wsg_50");
     assert_eq!(wsg.spec().frame_link, shipped.frame_link);
     let joints = |spec: &GraspSpec| spec.fingers.iter().map(|f| f.joints.clone()).collect::<Vec<_>>();
     assert_eq!(joints(wsg.spec()), joints(&shipped));
-    let error = Gripper::from_urdf_file(&urdf_path(&data, "robotiq_2f_85"), None, &UrdfOptions::default())
-        .unwrap_err();
-    assert!(error.to_string().contains("is not prismatic"), "{error}");
 }
 
 const TWO_LINKS: &str = r#"<robot name="t">

@@ -16,7 +16,7 @@ use graspmc::gripper::{Gripper, GripperModel, UrdfOptions};
 use graspmc::object::{GraspObject, ObjectOptions};
 use nalgebra::Vector3;
 
-/// A URDF document, as text: the model, then the gripper with the parallel-jaw default spec.
+/// A URDF document, as text: the model, then the gripper with its inferred spec.
 /// Relative mesh URIs resolve against a folder that does not exist, so they are reported missing.
 pub fn urdf(data: &[u8]) -> Result<(), String> {
     let text = std::str::from_utf8(data).map_err(|error| error.to_string())?;

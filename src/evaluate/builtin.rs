@@ -185,6 +185,10 @@ impl BuiltinEvaluator {
 }
 
 impl GraspEvaluator for BuiltinEvaluator {
+    fn approach_axis(&self) -> Option<nalgebra::Unit<nalgebra::Vector3<f64>>> {
+        Some(*self.gripper.approach_axis())
+    }
+
     fn evaluate(&self, grasp: &Pose) -> Result<GraspEvaluation, EvaluateError> {
         if !grasp
             .position()

@@ -32,8 +32,10 @@ pub struct Demonstration {
 pub struct DemonstrationOptions {
     /// How many demonstrations to find.
     pub count: usize,
-    /// The gripper's approach axis in its own frame.
-    pub approach_axis: Unit<Vector3<f64>>,
+    /// The gripper's approach axis in its own frame; `None` (the default) takes the
+    /// evaluator's ([`GraspEvaluator::approach_axis`]: the built-in evaluator's gripper spec),
+    /// else +z.
+    pub approach_axis: Option<Unit<Vector3<f64>>>,
     /// The largest tilt of the approach direction from the inward normal (radians).
     pub max_tilt: f64,
     /// Rings of tilted directions between the normal and `max_tilt` (0 = the normal only).
@@ -54,13 +56,13 @@ pub struct DemonstrationOptions {
 }
 
 impl Default for DemonstrationOptions {
-    /// Five demonstrations 2 cm apart; approach along +z of the gripper, tilts of 0, 20° and
+    /// Five demonstrations 2 cm apart; approach along the gripper's approach axis, tilts of 0, 20° and
     /// 40° (6 directions a ring), 8 rolls, depths −2 to +1 cm in 4 steps; up to 400 surface
     /// points.
     fn default() -> Self {
         Self {
             count: 5,
-            approach_axis: Vector3::z_axis(),
+            approach_axis: None,
             max_tilt: 40f64.to_radians(),
             tilt_rings: 2,
             ring_directions: 6,
@@ -240,6 +242,10 @@ pub fn demonstrate(
             running
         })
         .collect();
+    let approach_axis = options
+        .approach_axis
+        .or_else(|| evaluator.approach_axis())
+        .unwrap_or_else(Vector3::z_axis);
     // Not reserved by `count`: a caller may ask for more than the surface points can give.
     let mut found: Vec<Demonstration> = Vec::new();
     for _ in 0..options.max_surface_points {
@@ -252,8 +258,8 @@ pub fn demonstrate(
         }
         let mut best: Option<Demonstration> = None;
         for direction in approach_directions(&normal, options) {
-            let align = UnitQuaternion::rotation_between_axis(&options.approach_axis, &direction)
-                .unwrap_or_else(|| {
+            let align =
+                UnitQuaternion::rotation_between_axis(&approach_axis, &direction).unwrap_or_else(|| {
                     UnitQuaternion::from_axis_angle(&perpendicular(&direction), std::f64::consts::PI)
                 });
             for roll in 0..options.rolls {

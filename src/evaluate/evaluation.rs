@@ -2,6 +2,8 @@
 
 use std::fmt;
 
+use nalgebra::{Unit, Vector3};
+
 use crate::pose::Pose;
 use crate::quality::{Contact, GwsError};
 
@@ -107,4 +109,11 @@ impl From<GwsError> for EvaluateError {
 pub trait GraspEvaluator: Send + Sync {
     /// Evaluates the grasp `grasp` (`T_object_gripper`).
     fn evaluate(&self, grasp: &Pose) -> Result<GraspEvaluation, EvaluateError>;
+
+    /// The direction in the gripper frame along which the gripper approaches an object, when
+    /// the evaluator knows its gripper; the demonstration search aligns it with its approach
+    /// directions.
+    fn approach_axis(&self) -> Option<Unit<Vector3<f64>>> {
+        None
+    }
 }

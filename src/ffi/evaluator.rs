@@ -477,7 +477,8 @@ pub struct gmc_demonstration_options {
     pub seed: u64,
     /// Demonstrations wanted.
     pub count: usize,
-    /// The gripper's approach axis in its own frame.
+    /// The gripper's approach axis in its own frame; all zero (the default) takes the
+    /// approach axis of the built-in evaluator's gripper spec (+z for callback evaluators).
     pub approach_axis: [f64; 3],
     /// Largest tilt of the approach direction from the inward normal (radians).
     pub max_tilt: f64,
@@ -507,7 +508,9 @@ impl Default for gmc_demonstration_options {
             struct_size: std::mem::size_of::<Self>() as u32,
             seed: 0,
             count: rust.count,
-            approach_axis: rust.approach_axis.into_inner().into(),
+            approach_axis: rust
+                .approach_axis
+                .map_or([0.0; 3], |axis| axis.into_inner().into()),
             max_tilt: rust.max_tilt,
             tilt_rings: rust.tilt_rings as u32,
             ring_directions: rust.ring_directions as u32,
@@ -534,7 +537,7 @@ pub struct gmc_demonstration {
 }
 
 /// Fills `options` with the defaults of `gmc_demonstrate`: 5 demonstrations 2 cm apart, seed
-/// 0, approach +z, tilts up to 40° in 2 rings of 6, 8 rolls, depths −2 to +1 cm in 4 steps, up
+/// 0, the gripper's approach axis (all zero), tilts up to 40° in 2 rings of 6, 8 rolls, depths −2 to +1 cm in 4 steps, up
 /// to 400 surface points.
 ///
 /// # Safety
@@ -595,11 +598,20 @@ pub unsafe extern "C" fn gmc_demonstrate(
             }?
         };
         let axis = Vector3::from(raw.approach_axis);
-        let approach_axis = Unit::try_new(axis, 1e-9)
-            .filter(|_| axis.iter().all(|v| v.is_finite()))
-            .ok_or_else(|| {
-                FfiError::invalid_argument("options.approach_axis", "must be finite and non-zero")
-            })?;
+        let approach_axis = if axis == Vector3::zeros() {
+            None
+        } else {
+            Some(
+                Unit::try_new(axis, 1e-9)
+                    .filter(|_| axis.iter().all(|v| v.is_finite()))
+                    .ok_or_else(|| {
+                        FfiError::invalid_argument(
+                            "options.approach_axis",
+                            "must be finite and non-zero, or all zero for the gripper's",
+                        )
+                    })?,
+            )
+        };
         let options = DemonstrationOptions {
             count: raw.count,
             approach_axis,

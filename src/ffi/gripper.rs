@@ -12,8 +12,8 @@ use super::pointer::{
 use super::pose::gmc_pose;
 use super::shared::SharedHandle;
 use crate::gripper::{
-    ClosingJoint, CollisionGeometry, CollisionShape, FingerSpec, GraspSpec, Gripper, GripperError, JointKind,
-    UrdfOptions,
+    ClosingJoint, CollisionGeometry, CollisionShape, FingerSpec, FrameOrigin, GraspSpec, Gripper,
+    GripperError, JointKind, UrdfOptions,
 };
 
 /// A gripper: its URDF model and grasp spec. Immutable and shareable between threads; an
@@ -43,9 +43,10 @@ pub struct gmc_closing_joint {
 /// How to load a gripper: mesh search paths and the grasp spec.
 ///
 /// The spec comes from, in this order: `closing_joints` when `closing_joint_count > 0` (with
-/// `frame_link` and `approach_axis`), else the TOML sidecar `spec_path` when not NULL, else the
-/// default of a prismatic parallel-jaw gripper (each prismatic joint a finger, the TCP-like
-/// link as frame, approach +z).
+/// `frame_link`, `approach_axis` and `frame_origin`), else the TOML sidecar `spec_path` when
+/// not NULL, else the spec inferred from the URDF (fingers as the chains that leave the palm,
+/// each joint's closing direction, a TCP-like link or a frame between the fingertips, the
+/// approach axis from the palm into the fingers; `gmc_gripper_spec_toml` shows it).
 #[repr(C)]
 #[derive(Clone, Copy, Debug)]
 pub struct gmc_gripper_options {
@@ -65,6 +66,8 @@ pub struct gmc_gripper_options {
     pub closing_joints: *const gmc_closing_joint,
     /// Number of `closing_joints`; 0 = no inline spec.
     pub closing_joint_count: usize,
+    /// The gripper frame of an inline spec in its `frame_link`'s frame (identity by default).
+    pub frame_origin: gmc_pose,
 }
 
 impl Default for gmc_gripper_options {
@@ -78,6 +81,7 @@ impl Default for gmc_gripper_options {
             approach_axis: [0.0, 0.0, 1.0],
             closing_joints: std::ptr::null(),
             closing_joint_count: 0,
+            frame_origin: crate::pose::Pose::identity().into(),
         }
     }
 }
@@ -183,7 +187,7 @@ impl From<&CollisionShape> for gmc_collision_shape {
 }
 
 /// The first published layout of `gmc_gripper_options`: every field up to `closing_joint_count`.
-const GRIPPER_OPTIONS_MINIMUM: usize = std::mem::size_of::<gmc_gripper_options>();
+const GRIPPER_OPTIONS_MINIMUM: usize = std::mem::offset_of!(gmc_gripper_options, frame_origin);
 
 /// The `FfiError` of a gripper load failure: `GMC_STATUS_IO_ERROR` for unreachable files,
 /// `GMC_STATUS_PARSE_ERROR` for malformed content, `GMC_STATUS_INVALID_ARGUMENT` for a spec
@@ -247,15 +251,20 @@ unsafe fn inline_spec(options: &gmc_gripper_options) -> Result<Option<GraspSpec>
             closed: joint.closed,
         });
     }
-    Ok(Some(GraspSpec {
-        frame_link,
-        approach_axis: options.approach_axis,
-        fingers,
-    }))
+    let mut spec = GraspSpec::new(frame_link, options.approach_axis, fingers);
+    let raw = options.frame_origin;
+    let origin = crate::pose::Pose::try_from_arrays(raw.position, raw.orientation)
+        .map_err(|error| FfiError::invalid_argument("options.frame_origin", error))?;
+    let (roll, pitch, yaw) = origin.orientation().euler_angles();
+    spec.frame_origin = FrameOrigin {
+        xyz: origin.position_array(),
+        rpy: [roll, pitch, yaw],
+    };
+    Ok(Some(spec))
 }
 
-/// Fills `options` with the defaults: no search paths, no spec (the parallel-jaw default),
-/// approach axis +z, and `struct_size`.
+/// Fills `options` with the defaults: no search paths, no spec (the inferred one), approach
+/// axis +z and an identity frame origin for an inline spec, and `struct_size`.
 ///
 /// # Safety
 /// `options` is NULL or valid for writing one `gmc_gripper_options`.
@@ -591,5 +600,245 @@ pub unsafe extern "C" fn gmc_gripper_collision_mesh(
                 out_triangle_count,
             )
         }
+    })
+}
+
+/// The grasp spec of a gripper, as `gmc_gripper_spec` reports it.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gmc_grasp_spec_info {
+    /// Index of the frame link (see `gmc_gripper_link_name`).
+    pub frame_link: usize,
+    /// The gripper frame in the frame link's frame (identity unless the spec moves it, as an
+    /// inferred spec does for a gripper without a TCP-like link).
+    pub frame_origin: gmc_pose,
+    /// The approach direction in the gripper frame, unit length.
+    pub approach_axis: [f64; 3],
+    /// Number of fingers.
+    pub finger_count: usize,
+}
+
+/// One joint a finger drives, as `gmc_gripper_finger_joints` reports it.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gmc_finger_joint {
+    /// Index of the joint (see `gmc_gripper_joint`).
+    pub joint: usize,
+    /// Its value with the gripper open.
+    pub open: f64,
+    /// Its value with the finger fully closed.
+    pub closed: f64,
+}
+
+/// Writes the grasp spec in use into `*out`: the spec given at load, or the one inferred from
+/// the URDF. `*out` is written only on success.
+///
+/// # Safety
+/// `gripper` is NULL or a live handle; `out` NULL or valid for one `gmc_grasp_spec_info`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_gripper_spec(
+    gripper: *const gmc_gripper,
+    out: *mut gmc_grasp_spec_info,
+) -> gmc_status {
+    ffi_guard!({
+        let out = Output::new(out, "out")?;
+        // SAFETY: per the contract.
+        let gripper = unsafe { gmc_gripper::borrow(gripper, "gripper") }?;
+        let spec = gripper.spec();
+        let info = gmc_grasp_spec_info {
+            frame_link: gripper.frame_link(),
+            frame_origin: spec
+                .frame_origin
+                .pose()
+                .unwrap_or_else(crate::pose::Pose::identity)
+                .into(),
+            approach_axis: gripper.approach_axis().into_inner().into(),
+            finger_count: gripper.fingers().len(),
+        };
+        // SAFETY: per the contract.
+        unsafe { out.write(info) };
+        Ok(())
+    })
+}
+
+/// Copies the name of finger `finger` into `buffer`, as `gmc_gripper_link_name` does for links.
+///
+/// # Safety
+/// As `gmc_gripper_link_name`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_gripper_finger_name(
+    gripper: *const gmc_gripper,
+    finger: usize,
+    buffer: *mut c_char,
+    capacity: usize,
+    out_length: *mut usize,
+) -> gmc_status {
+    ffi_guard!({
+        // SAFETY: per the contract.
+        let gripper = unsafe { gmc_gripper::borrow(gripper, "gripper") }?;
+        let finger = item_at(gripper.fingers(), finger, "finger")?;
+        // SAFETY: per the contract.
+        unsafe { write_str(&finger.name, buffer, capacity, out_length) }
+    })
+}
+
+/// Copies the joints finger `finger` drives, with their open and closed values, into `joints`
+/// (room for `capacity`) and their number into `*out_count`, following the array convention of
+/// `gmc_gripper_link_collisions`. Mimic joints that follow a joint of the finger move with it
+/// and are not listed. `GMC_STATUS_INVALID_ARGUMENT` for a finger out of range.
+///
+/// # Safety
+/// `gripper` is NULL or a live handle; `joints` NULL (with capacity 0) or valid for `capacity`
+/// `gmc_finger_joint`s; `out_count` NULL or valid for one `size_t`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_gripper_finger_joints(
+    gripper: *const gmc_gripper,
+    finger: usize,
+    joints: *mut gmc_finger_joint,
+    capacity: usize,
+    out_count: *mut usize,
+) -> gmc_status {
+    ffi_guard!({
+        // SAFETY: per the contract.
+        let gripper = unsafe { gmc_gripper::borrow(gripper, "gripper") }?;
+        let finger = item_at(gripper.fingers(), finger, "finger")?;
+        let listed = finger
+            .joints
+            .iter()
+            .map(|&(joint, open, closed)| gmc_finger_joint { joint, open, closed });
+        // SAFETY: per the contract.
+        unsafe { write_items(listed, joints, capacity, out_count, "joints", "joints") }
+    })
+}
+
+/// Copies the grasp spec in use as TOML text (the sidecar format `gmc_gripper_options.spec_path`
+/// reads; an inferred spec written out to edit) into `buffer`, as `gmc_gripper_link_name`
+/// does for names.
+///
+/// # Safety
+/// As `gmc_gripper_link_name`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_gripper_spec_toml(
+    gripper: *const gmc_gripper,
+    buffer: *mut c_char,
+    capacity: usize,
+    out_length: *mut usize,
+) -> gmc_status {
+    ffi_guard!({
+        // SAFETY: per the contract.
+        let gripper = unsafe { gmc_gripper::borrow(gripper, "gripper") }?;
+        // SAFETY: per the contract.
+        unsafe { write_str(&gripper.spec().to_toml_string(), buffer, capacity, out_length) }
+    })
+}
+
+/// Every joint value of the gripper with its fingers closed by `closure` (`finger_count`
+/// values, one per finger, each in [0, 1]: 0 open, 1 fully closed): the fingers' joints
+/// interpolated, mimic joints of no finger following their leaders, the others at rest.
+/// Copied into `values` (room for `capacity`, one per joint) with their number into
+/// `*out_count`, following the array convention of `gmc_gripper_link_collisions`.
+/// `GMC_STATUS_INVALID_ARGUMENT` when `finger_count` is not the finger count or a closure is
+/// outside [0, 1].
+///
+/// # Safety
+/// `gripper` is NULL or a live handle; `closure` valid for `finger_count` doubles (NULL with
+/// 0); `values` NULL (with capacity 0) or valid for `capacity` doubles; `out_count` NULL or
+/// valid for one `size_t`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_gripper_joint_values(
+    gripper: *const gmc_gripper,
+    closure: *const f64,
+    finger_count: usize,
+    values: *mut f64,
+    capacity: usize,
+    out_count: *mut usize,
+) -> gmc_status {
+    ffi_guard!({
+        // SAFETY: per the contract.
+        let gripper = unsafe { gmc_gripper::borrow(gripper, "gripper") }?;
+        // SAFETY: per the contract.
+        let closure = unsafe { read_slice(closure, finger_count, "closure") }?;
+        if closure.len() != gripper.fingers().len() {
+            return Err(FfiError::invalid_argument(
+                "finger_count",
+                format!(
+                    "is {}; the gripper has {} fingers",
+                    closure.len(),
+                    gripper.fingers().len()
+                ),
+            ));
+        }
+        if let Some(index) = closure.iter().position(|t| !(0.0..=1.0).contains(t)) {
+            return Err(FfiError::invalid_argument(
+                &format!("closure[{index}]"),
+                format!("is {}; it must lie in [0, 1]", closure[index]),
+            ));
+        }
+        let joint_values = gripper.joint_values(closure);
+        // SAFETY: per the contract.
+        unsafe {
+            write_items(
+                joint_values.into_iter(),
+                values,
+                capacity,
+                out_count,
+                "values",
+                "values",
+            )
+        }
+    })
+}
+
+/// The pose of every link in the gripper frame for the joint values `joint_values` (one per
+/// joint, `joint_count` of them, used as given: mimic relations are not applied, so pass the
+/// values of `gmc_gripper_joint_values` for a closure of the fingers; fixed joints ignore
+/// theirs). Copied into `poses` (room for `capacity`, one per link, in link order) with their
+/// number into `*out_count`, following the array convention of `gmc_gripper_link_collisions`.
+/// `GMC_STATUS_INVALID_ARGUMENT` when `joint_count` is not the joint count or a value is not
+/// finite.
+///
+/// # Safety
+/// `gripper` is NULL or a live handle; `joint_values` valid for `joint_count` doubles (NULL
+/// with 0); `poses` NULL (with capacity 0) or valid for `capacity` `gmc_pose`s; `out_count`
+/// NULL or valid for one `size_t`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_gripper_link_poses(
+    gripper: *const gmc_gripper,
+    joint_values: *const f64,
+    joint_count: usize,
+    poses: *mut gmc_pose,
+    capacity: usize,
+    out_count: *mut usize,
+) -> gmc_status {
+    ffi_guard!({
+        // SAFETY: per the contract.
+        let gripper = unsafe { gmc_gripper::borrow(gripper, "gripper") }?;
+        // SAFETY: per the contract.
+        let values = unsafe { read_slice(joint_values, joint_count, "joint_values") }?;
+        let joints = gripper.model().joints().len();
+        if values.len() != joints {
+            return Err(FfiError::invalid_argument(
+                "joint_count",
+                format!("is {}; the gripper has {joints} joints", values.len()),
+            ));
+        }
+        if let Some(index) = values.iter().position(|v| !v.is_finite()) {
+            return Err(FfiError::invalid_argument(
+                &format!("joint_values[{index}]"),
+                format!("is {}; it must be finite", values[index]),
+            ));
+        }
+        let link_poses = gripper
+            .link_poses_in_frame(values)
+            .into_iter()
+            .map(gmc_pose::from);
+        // SAFETY: per the contract.
+        unsafe { write_items(link_poses, poses, capacity, out_count, "poses", "poses") }
     })
 }

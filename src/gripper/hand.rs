@@ -5,9 +5,9 @@ use std::path::Path;
 
 use nalgebra::{Unit, Vector3};
 
-use super::error::{GripperError, GripperErrorKind};
+use super::error::GripperError;
 use super::model::{GripperModel, JointKind};
-use super::spec::GraspSpec;
+use super::spec::{GraspSpec, SpecPart};
 use super::urdf::UrdfOptions;
 use crate::pose::Pose;
 
@@ -22,6 +22,62 @@ pub struct Finger {
     pub links: Vec<usize>,
     /// Whether every joint it moves is prismatic, so that its links translate linearly.
     pub is_linear: bool,
+}
+
+/// How far into its closing a finger is probed for its direction (a fraction of the way).
+const CLOSING_PROBE: f64 = 0.02;
+
+/// Fails when a link is moved by two fingers, naming them and the mimic joint that couples
+/// them.
+fn check_links_moved_once(
+    model: &GripperModel,
+    spec: &GraspSpec,
+    source: &str,
+    fingers: &[Finger],
+    moved: &[Vec<usize>],
+) -> Result<(), GripperError> {
+    for (a, first) in fingers.iter().enumerate() {
+        for (b, second) in fingers.iter().enumerate().skip(a + 1) {
+            let Some(&link) = first.links.iter().find(|link| second.links.contains(link)) else {
+                continue;
+            };
+            // The joints that move the link for each finger; the one that is a mimic follower
+            // not listed in its finger is the coupling to name.
+            let through = |finger: usize| {
+                moved[finger]
+                    .iter()
+                    .copied()
+                    .filter(|&joint| model.is_moved_by(link, joint))
+                    .find(|&joint| !fingers[finger].joints.iter().any(|(j, ..)| *j == joint))
+            };
+            let (follower_finger, other) = if through(b).is_some() { (b, a) } else { (a, b) };
+            let coupling = through(follower_finger)
+                .map(|joint| {
+                    format!(
+                        " through joint `{}`, which follows `{}` by mimic: list it in finger `{}`",
+                        model.joints()[joint].name,
+                        model.joints()[model.ultimate_leader(joint)].name,
+                        fingers[other].name
+                    )
+                })
+                .unwrap_or_default();
+            return Err(spec.error(
+                source,
+                SpecPart::Finger(if coupling.is_empty() {
+                    follower_finger
+                } else {
+                    other
+                }),
+                format!(
+                    "link `{}` is moved by finger `{}` and by finger `{}`{coupling}",
+                    model.links()[link].name,
+                    first.name,
+                    second.name
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// A gripper model with a validated grasp spec. Immutable and `Send + Sync`.
@@ -43,8 +99,8 @@ pub struct Gripper {
 }
 
 impl Gripper {
-    /// Loads a URDF and pairs it with `spec`, or with [`GraspSpec::parallel_jaw_default`]
-    /// when `spec` is `None`.
+    /// Loads a URDF and pairs it with `spec`, or with the spec inferred from the URDF
+    /// ([`GraspSpec::infer`]) when `spec` is `None`.
     pub fn from_urdf_file(
         path: &Path,
         spec: Option<GraspSpec>,
@@ -54,55 +110,65 @@ impl Gripper {
         Self::new(model, spec, &path.display().to_string())
     }
 
-    /// Pairs a model with `spec` (or the parallel-jaw default), checking it: known movable
-    /// joints, each in one finger only, open and closed values finite, distinct and within the
-    /// joint limits (those of URDF mimic joints are not enforced), a frame link that no finger
-    /// moves, a non-zero approach axis.
+    /// Pairs a model with `spec` (or the inferred one), checking it: known movable joints, each
+    /// in one finger only, open and closed values finite, distinct and within the joint limits
+    /// (those of URDF mimic joints are not enforced), a frame link that no finger moves, a
+    /// finite frame origin, a non-zero approach axis, no link moved by two fingers (a mimic
+    /// joint that follows another finger's joint must be listed in its own finger), and no
+    /// finger whose closing takes its tip away from the grasp axis. Errors about a spec read
+    /// from a file name that file, the line and the finger; `source` names the model.
     pub fn new(model: GripperModel, spec: Option<GraspSpec>, source: &str) -> Result<Gripper, GripperError> {
         let spec = match spec {
             Some(spec) => spec,
-            None => GraspSpec::parallel_jaw_default(&model, source)?,
+            None => GraspSpec::infer(&model, source)?,
         };
-        let bad = |reason: String| GripperError::new(source, "grasp spec", GripperErrorKind::BadSpec(reason));
-        let frame_link = model
-            .link_index(&spec.frame_link)
-            .ok_or_else(|| bad(format!("unknown frame link `{}`", spec.frame_link)))?;
+        let bad = |part: SpecPart, reason: String| spec.error(source, part, reason);
+        let frame_link = model.link_index(&spec.frame_link).ok_or_else(|| {
+            bad(
+                SpecPart::Whole,
+                format!("unknown frame link `{}`", spec.frame_link),
+            )
+        })?;
+        let frame_origin = spec.frame_origin.pose().ok_or_else(|| {
+            bad(
+                SpecPart::Whole,
+                format!("frame origin {:?} must be finite", spec.frame_origin),
+            )
+        })?;
         let axis = Vector3::from(spec.approach_axis);
         let approach_axis = Unit::try_new(axis, 1e-9)
             .filter(|_| axis.iter().all(|v| v.is_finite()))
             .ok_or_else(|| {
-                bad(format!(
-                    "approach axis {:?} must be finite and non-zero",
-                    spec.approach_axis
-                ))
+                bad(
+                    SpecPart::Whole,
+                    format!(
+                        "approach axis {:?} must be finite and non-zero",
+                        spec.approach_axis
+                    ),
+                )
             })?;
         if spec.fingers.is_empty() {
-            return Err(bad("no fingers".into()));
+            return Err(bad(SpecPart::Whole, "no fingers".into()));
         }
         let joint_count = model.joints().len();
         let mut finger_driven = vec![false; joint_count];
         let mut fingers = Vec::with_capacity(spec.fingers.len());
-        for finger in &spec.fingers {
+        for (finger_index, finger) in spec.fingers.iter().enumerate() {
             if finger.joints.is_empty() {
-                return Err(bad(format!("finger `{}` drives no joint", finger.name)));
+                return Err(bad(SpecPart::Finger(finger_index), "drives no joint".into()));
             }
             let mut joints = Vec::with_capacity(finger.joints.len());
-            for closing in &finger.joints {
-                let index = model.joint_index(&closing.joint).ok_or_else(|| {
-                    bad(format!(
-                        "finger `{}`: unknown joint `{}`",
-                        finger.name, closing.joint
-                    ))
-                })?;
+            for (joint_index, closing) in finger.joints.iter().enumerate() {
+                let part = SpecPart::Joint(finger_index, joint_index);
+                let index = model
+                    .joint_index(&closing.joint)
+                    .ok_or_else(|| bad(part, format!("unknown joint `{}`", closing.joint)))?;
                 let joint = &model.joints()[index];
                 if !joint.is_movable() {
-                    return Err(bad(format!(
-                        "finger `{}`: joint `{}` is fixed",
-                        finger.name, joint.name
-                    )));
+                    return Err(bad(part, format!("joint `{}` is fixed", joint.name)));
                 }
                 if std::mem::replace(&mut finger_driven[index], true) {
-                    return Err(bad(format!("joint `{}` is in two fingers", joint.name)));
+                    return Err(bad(part, format!("joint `{}` is in two fingers", joint.name)));
                 }
                 // A URDF mimic joint's limits are not enforced (mimic followers of the Robotiq
                 // linkage run outside theirs): only its values must be finite.
@@ -113,10 +179,13 @@ impl Gripper {
                 };
                 let within = |v: f64| v.is_finite() && v >= lower - 1e-9 && v <= upper + 1e-9;
                 if !within(closing.open) || !within(closing.closed) || closing.open == closing.closed {
-                    return Err(bad(format!(
-                        "finger `{}`: joint `{}` open {} and closed {} must differ and lie within [{lower}, {upper}]",
-                        finger.name, joint.name, closing.open, closing.closed
-                    )));
+                    return Err(bad(
+                        part,
+                        format!(
+                            "joint `{}` open {} and closed {} must differ and lie within [{lower}, {upper}]",
+                            joint.name, closing.open, closing.closed
+                        ),
+                    ));
                 }
                 joints.push((index, closing.open, closing.closed));
             }
@@ -143,8 +212,9 @@ impl Gripper {
             }
             moved
         };
-        for finger in &mut fingers {
-            let moved = moved_joints(finger);
+        let moved: Vec<Vec<usize>> = fingers.iter().map(moved_joints).collect();
+        for (index, finger) in fingers.iter_mut().enumerate() {
+            let moved = &moved[index];
             finger.is_linear = moved
                 .iter()
                 .all(|j| model.joints()[*j].kind == JointKind::Prismatic);
@@ -153,12 +223,13 @@ impl Gripper {
                 .filter(|link| moved.iter().any(|joint| model.is_moved_by(*link, *joint)))
                 .collect();
             if moved.iter().any(|joint| model.is_moved_by(frame_link, *joint)) {
-                return Err(bad(format!(
-                    "finger `{}` moves the frame link `{}`",
-                    finger.name, spec.frame_link
-                )));
+                return Err(bad(
+                    SpecPart::Finger(index),
+                    format!("moves the frame link `{}`", spec.frame_link),
+                ));
             }
         }
+        check_links_moved_once(&model, &spec, source, &fingers, &moved)?;
         let palm_links = (0..model.links().len())
             .filter(|link| !model.links()[*link].collisions.is_empty())
             .filter(|link| fingers.iter().all(|finger| !finger.links.contains(link)))
@@ -185,8 +256,83 @@ impl Gripper {
             palm_links,
         };
         let open = gripper.joint_values(&vec![0.0; gripper.fingers.len()]);
-        gripper.root_in_frame = gripper.model.link_poses(&open)[frame_link].inverse();
+        gripper.root_in_frame = gripper.model.link_poses(&open)[frame_link]
+            .compose(&frame_origin)
+            .inverse();
+        gripper.check_closing_directions(source)?;
         Ok(gripper)
+    }
+
+    /// Fails when a finger's closing takes its tip away from the other fingers' tips (the mean
+    /// of them, the gripper open), naming the finger and the joint whose closing does it.
+    /// Grippers with one finger pass.
+    fn check_closing_directions(&self, source: &str) -> Result<(), GripperError> {
+        let count = self.fingers.len();
+        if count < 2 {
+            return Ok(());
+        }
+        let tips: Vec<usize> = self.fingers.iter().map(|finger| self.tip(finger)).collect();
+        let tip_centre = |finger: usize, values: &[f64]| {
+            let poses = self.link_poses_in_frame(values);
+            let tip = tips[finger];
+            self.model
+                .geometry_centre(tip, &poses[tip])
+                .unwrap_or(*poses[tip].position())
+        };
+        let open = self.joint_values(&vec![0.0; count]);
+        let open_tips: Vec<Vector3<f64>> = (0..count).map(|f| tip_centre(f, &open)).collect();
+        for (index, finger) in self.fingers.iter().enumerate() {
+            let others = open_tips
+                .iter()
+                .enumerate()
+                .filter(|(f, _)| *f != index)
+                .map(|(_, p)| *p)
+                .sum::<Vector3<f64>>()
+                / (count - 1) as f64;
+            let distance = |values: &[f64]| (tip_centre(index, values) - others).norm();
+            let mut closure = vec![0.0; count];
+            closure[index] = CLOSING_PROBE;
+            let (start, probed) = (distance(&open), distance(&self.joint_values(&closure)));
+            if probed <= start + 1e-9 {
+                continue;
+            }
+            // Name the joint whose closing alone takes the tip away most.
+            let away = |&(joint, open_value, closed): &(usize, f64, f64)| {
+                let mut values = open.clone();
+                values[joint] = open_value + CLOSING_PROBE * (closed - open_value);
+                self.model.apply_mimic(&mut values, |j| !self.finger_driven[j]);
+                distance(&values)
+            };
+            let worst = (0..finger.joints.len())
+                .max_by(|&a, &b| away(&finger.joints[a]).total_cmp(&away(&finger.joints[b])))
+                .unwrap_or(0);
+            let (joint, open_value, closed) = finger.joints[worst];
+            return Err(self.spec.error(
+                source,
+                SpecPart::Joint(index, worst),
+                format!(
+                    "closes away from the other fingers: joint `{}` from open {open_value} towards closed {closed} \
+                     takes the finger's tip from {:.1} to {:.1} mm from theirs; swap open and closed",
+                    self.model.joints()[joint].name,
+                    start * 1e3,
+                    probed * 1e3
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// A finger's tip: its most distal link with collision geometry (the first of equals).
+    fn tip(&self, finger: &Finger) -> usize {
+        finger
+            .links
+            .iter()
+            .copied()
+            .fold(None, |best: Option<usize>, link| match best {
+                Some(b) if self.model.depth(b) >= self.model.depth(link) => Some(b),
+                _ => Some(link),
+            })
+            .unwrap_or(self.frame_link)
     }
 
     /// The kinematic model.

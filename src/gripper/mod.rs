@@ -3,6 +3,7 @@
 
 mod error;
 mod hand;
+mod infer;
 mod model;
 mod spec;
 mod urdf;
@@ -10,5 +11,5 @@ mod urdf;
 pub use error::{GripperError, GripperErrorKind};
 pub use hand::{Finger, Gripper};
 pub use model::{CollisionGeometry, CollisionShape, GripperModel, Joint, JointKind, Link, Mimic};
-pub use spec::{ClosingJoint, FingerSpec, GraspSpec};
+pub use spec::{ClosingJoint, FingerSpec, FrameOrigin, GraspSpec};
 pub use urdf::UrdfOptions;

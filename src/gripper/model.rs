@@ -208,6 +208,49 @@ impl GripperModel {
         poses
     }
 
+    /// The joint whose child is `link`, `None` for the root.
+    pub(crate) fn parent_joint(&self, link: usize) -> Option<usize> {
+        self.joints.iter().position(|joint| joint.child == link)
+    }
+
+    /// How many joints lie between the root and `link`.
+    pub(crate) fn depth(&self, link: usize) -> usize {
+        std::iter::successors(self.parent_joint(link), |&joint| {
+            self.parent_joint(self.joints[joint].parent)
+        })
+        .count()
+    }
+
+    /// The joint a mimic chain from `joint` ends at: `joint` itself when it follows none.
+    pub(crate) fn ultimate_leader(&self, joint: usize) -> usize {
+        let mut current = joint;
+        // The chains are acyclic (checked at load); the bound only guards the loop.
+        for _ in 0..self.joints.len() {
+            match self.joints[current].mimic {
+                Some(mimic) => current = mimic.leader,
+                None => break,
+            }
+        }
+        current
+    }
+
+    /// The centre of a link's collision geometry placed at `link_pose`: the mean of the
+    /// centres of its shapes' bounding boxes; `None` for a link without shapes.
+    pub(crate) fn geometry_centre(&self, link: usize, link_pose: &Pose) -> Option<Vector3<f64>> {
+        let shapes = &self.links[link].collisions;
+        if shapes.is_empty() {
+            return None;
+        }
+        let sum = shapes
+            .iter()
+            .map(|shape| {
+                let centre = crate::geometry::from_parry_vector(shape.shape.compute_local_aabb().center());
+                link_pose.compose(&shape.origin).transform_point(&centre)
+            })
+            .sum::<Vector3<f64>>();
+        Some(sum / shapes.len() as f64)
+    }
+
     /// Whether link `link` moves when joint `joint` moves: the joint's child or below it.
     pub fn is_moved_by(&self, link: usize, joint: usize) -> bool {
         let mut current = link;

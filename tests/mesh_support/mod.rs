@@ -43,3 +43,15 @@ impl Drop for ScratchDir {
         let _ = std::fs::remove_dir_all(&self.0);
     }
 }
+
+/// `../shared/data` beside the crate; fails the test, saying where it looked, when it is
+/// absent (it is always there in CI).
+pub fn required_shared_data() -> PathBuf {
+    let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data"));
+    assert!(
+        path.is_dir(),
+        "the real grippers and objects are needed at {}",
+        path.display()
+    );
+    path.to_path_buf()
+}

@@ -30,7 +30,7 @@ use crate::error::{CliError, CliResult};
 use crate::learn::learner_error;
 use crate::method::{BiasArg, MethodArg, learner_options, make_demonstrations};
 use crate::parallel::{map_jobs, thread_count};
-use crate::scene::{GripperArgs, LoadedGripper, bundled_object, evaluator};
+use crate::scene::{GripperArgs, LoadedGripper, LoadedObject, ObjectArgs, bundled_object, evaluator};
 use crate::seeds::derive_seed;
 
 /// The paper's sweep of `c`: 0.005 to 0.1 in steps of 0.005, then 0.11 to 0.2 in steps of 0.01.
@@ -46,9 +46,13 @@ pub fn paper_c_values() -> Vec<f64> {
 pub struct ExperimentArgs {
     #[command(flatten)]
     gripper: GripperArgs,
-    /// Bundled objects to study
-    #[arg(long, value_delimiter = ',', value_parser = OBJECT_NAMES, default_values_t = OBJECT_NAMES.map(String::from))]
-    objects: Vec<String>,
+    /// Bundled objects to study [default: all of them, unless --mesh is given]
+    #[arg(long, value_delimiter = ',', value_parser = OBJECT_NAMES)]
+    objects: Option<Vec<String>>,
+    /// An object mesh file (STL, OBJ or DAE, in metres) to study as well (repeatable); it is
+    /// named by its file stem
+    #[arg(long = "mesh", value_name = "FILE")]
+    meshes: Vec<PathBuf>,
     /// Biases of the rough sketch to study
     #[arg(long, value_enum, value_delimiter = ',',
           default_values_t = [BiasArg::Impartial, BiasArg::Weak, BiasArg::Strong])]
@@ -109,8 +113,11 @@ impl Arm {
 
 /// One object of the study with its evaluator and demonstrations.
 pub struct StudiedObject {
-    /// The bundled object's name.
-    pub name: &'static str,
+    /// The bundled object's name, or the mesh file's stem.
+    pub name: String,
+    /// Its place in the study's seeds: the bundled object's index, or the number of bundled
+    /// objects plus the mesh's place among `--mesh`.
+    pub key: u64,
     /// The object.
     pub object: Arc<GraspObject>,
     /// Its built-in evaluator, shared by every job on it.
@@ -202,13 +209,19 @@ pub fn run(args: &ExperimentArgs) -> CliResult<()> {
     }
     let threads = thread_count(args.threads.map(|t| t as usize));
     let gripper = args.gripper.load()?;
-    let mut names: Vec<&'static str> = Vec::new();
-    for name in &args.objects {
-        let name = OBJECT_NAMES[object_index(name) as usize];
-        if !names.contains(&name) {
-            names.push(name);
+    let default_objects: Vec<String> = if args.meshes.is_empty() {
+        OBJECT_NAMES.map(String::from).to_vec()
+    } else {
+        Vec::new()
+    };
+    let mut names: Vec<StudyObject> = Vec::new();
+    for name in args.objects.as_ref().unwrap_or(&default_objects) {
+        let object = StudyObject::Bundled(object_index(name));
+        if !names.contains(&object) {
+            names.push(object);
         }
     }
+    names.extend((0..args.meshes.len()).map(StudyObject::Mesh));
     let mut biases: Vec<Bias> = Vec::new();
     for bias in args.biases.iter().map(|b| b.bias()) {
         if !biases.contains(&bias) {
@@ -243,11 +256,40 @@ pub fn run(args: &ExperimentArgs) -> CliResult<()> {
     Ok(())
 }
 
+/// An object to study: a bundled one (its index in [`OBJECT_NAMES`]) or a mesh (its index in
+/// `--mesh`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum StudyObject {
+    Bundled(u64),
+    Mesh(usize),
+}
+
+impl StudyObject {
+    /// Loads it, with its name and seed key.
+    fn load(self, args: &ExperimentArgs) -> CliResult<(LoadedObject, String, u64)> {
+        match self {
+            StudyObject::Bundled(index) => {
+                let name = OBJECT_NAMES[index as usize];
+                Ok((bundled_object(name)?, name.to_owned(), index))
+            }
+            StudyObject::Mesh(index) => {
+                let path = &args.meshes[index];
+                let object = ObjectArgs::mesh(path.clone()).load()?;
+                let name = path.file_stem().map_or_else(
+                    || format!("mesh{index}"),
+                    |stem| stem.to_string_lossy().into_owned(),
+                );
+                Ok((object, name, (OBJECT_NAMES.len() + index) as u64))
+            }
+        }
+    }
+}
+
 /// Makes the demonstrations, the sketches and the runs.
 fn study(
     args: &ExperimentArgs,
     gripper: &LoadedGripper,
-    names: &[&'static str],
+    names: &[StudyObject],
     biases: &[Bias],
     c_values: Vec<f64>,
     threads: usize,
@@ -263,19 +305,20 @@ fn study(
     let made = map_jobs(
         names,
         threads,
-        |&name| {
+        |&studied_object| {
             let job_started = Instant::now();
-            let object = bundled_object(name)?;
+            let (object, name, key) = studied_object.load(args)?;
             let evaluator = evaluator(gripper, &object)?;
             let demonstrations = make_demonstrations(
                 evaluator.as_ref(),
                 &object.object,
-                name,
+                &name,
                 args.demo_count as usize,
-                derive_seed(seed, &[object_index(name), 0]),
+                derive_seed(seed, &[key, 0]),
             )?;
             let studied = StudiedObject {
                 name,
+                key,
                 object: object.object,
                 evaluator,
                 demonstrations,
@@ -301,7 +344,7 @@ fn study(
             let studied = &objects[object];
             let options = SketchOptions {
                 bias,
-                seed: derive_seed(seed, &[object_index(studied.name), 1, bias_index(bias)]),
+                seed: derive_seed(seed, &[studied.key, 1, bias_index(bias)]),
                 ..SketchOptions::default()
             };
             RoughSketch::build(
@@ -334,17 +377,12 @@ fn study(
             let job_started = Instant::now();
             let (object, arm, c, chain_seed, sketch) = match *job {
                 Job::RandomWalk { object, run } => {
-                    let key = [object_index(objects[object].name), 3, run as u64];
+                    let key = [objects[object].key, 3, run as u64];
                     (object, Arm::RandomWalk, f64::NAN, derive_seed(seed, &key), None)
                 }
                 Job::Kameleon { object, sketch, c } => {
                     let bias = sketch_jobs[sketch].1;
-                    let key = [
-                        object_index(objects[object].name),
-                        2,
-                        bias_index(bias),
-                        c.to_bits(),
-                    ];
+                    let key = [objects[object].key, 2, bias_index(bias), c.to_bits()];
                     let chain_seed = derive_seed(seed, &key);
                     (
                         object,

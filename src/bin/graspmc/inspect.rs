@@ -4,8 +4,10 @@ use clap::{Args, Subcommand};
 use graspmc::gripper::{CollisionGeometry, Gripper, JointKind};
 use graspmc::object::GraspObject;
 
-use crate::error::CliResult;
-use crate::scene::{GripperArgs, ObjectArgs};
+use std::path::{Path, PathBuf};
+
+use crate::error::{CliError, CliResult};
+use crate::scene::{GripperArgs, LoadedGripper, ObjectArgs};
 
 /// Show what a gripper or an object contains: links, joints, fingers and grasp spec; or
 /// triangles, bounds, watertightness, centre of mass and warnings
@@ -17,18 +19,39 @@ pub struct InspectArgs {
 
 #[derive(Subcommand, Debug)]
 enum Inspected {
-    /// A gripper URDF with its grasp spec [default: the bundled parallel-jaw gripper]
-    Gripper(GripperArgs),
+    /// A gripper URDF with its grasp spec, given or inferred [default: the bundled parallel-jaw
+    /// gripper]
+    Gripper(InspectGripperArgs),
     /// An object mesh [default: the bundled pitcher]
     Object(ObjectArgs),
+}
+
+/// `graspmc inspect gripper`: the gripper, and where to write its spec.
+#[derive(Args, Debug)]
+struct InspectGripperArgs {
+    #[command(flatten)]
+    gripper: GripperArgs,
+    /// Write the grasp spec in use (inferred unless --spec gives one) as TOML to this file, to
+    /// edit and pass back with --spec; `-` writes it to standard output
+    #[arg(long, value_name = "TOML")]
+    write_spec: Option<PathBuf>,
 }
 
 /// Runs `graspmc inspect`.
 pub fn run(args: &InspectArgs) -> CliResult<()> {
     match &args.what {
-        Inspected::Gripper(gripper) => {
-            let loaded = gripper.load()?;
-            print!("{}", describe_gripper(&loaded.label, &loaded.gripper));
+        Inspected::Gripper(inspected) => {
+            let loaded = inspected.gripper.load()?;
+            match inspected.write_spec.as_deref() {
+                Some(path) if path == Path::new("-") => print!("{}", spec_file_text(&loaded)),
+                Some(path) => {
+                    print!("{}", describe_gripper(&loaded.label, &loaded.gripper));
+                    std::fs::write(path, spec_file_text(&loaded))
+                        .map_err(|e| CliError::failure(format!("{}: cannot write: {e}", path.display())))?;
+                    println!("grasp spec written to {}", path.display());
+                }
+                None => print!("{}", describe_gripper(&loaded.label, &loaded.gripper)),
+            }
         }
         Inspected::Object(object) => {
             let loaded = object.load()?;
@@ -36,6 +59,16 @@ pub fn run(args: &InspectArgs) -> CliResult<()> {
         }
     }
     Ok(())
+}
+
+/// The spec of a loaded gripper as a TOML file: a comment naming the gripper, then the spec.
+fn spec_file_text(loaded: &LoadedGripper) -> String {
+    format!(
+        "# Grasp spec of {} (robot `{}`), as graspmc uses it; edit and load with --spec.\n{}",
+        loaded.label,
+        loaded.gripper.model().name(),
+        loaded.gripper.spec().to_toml_string()
+    )
 }
 
 fn vector(v: &[f64]) -> String {
@@ -102,8 +135,10 @@ fn describe_gripper(label: &str, gripper: &Gripper) -> String {
     }
     let spec = gripper.spec();
     text += &format!(
-        "grasp spec: frame link `{}`, approach axis {}\n",
+        "grasp spec: frame link `{}`, frame origin xyz {} rpy {}, approach axis {}\n",
         spec.frame_link,
+        vector(&spec.frame_origin.xyz),
+        vector(&spec.frame_origin.rpy),
         vector(&spec.approach_axis)
     );
     text += &format!("fingers ({}):\n", gripper.fingers().len());

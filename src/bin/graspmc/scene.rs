@@ -18,7 +18,7 @@ pub struct GripperArgs {
     /// Gripper URDF [default: the bundled parallel-jaw gripper]
     #[arg(long, value_name = "URDF")]
     pub gripper: Option<PathBuf>,
-    /// Grasp spec (TOML) of the gripper [default: the parallel-jaw default spec]
+    /// Grasp spec (TOML) of the gripper [default: the spec inferred from the URDF]
     #[arg(long, value_name = "TOML", requires = "gripper")]
     pub spec: Option<PathBuf>,
     /// A folder searched for `package://` URIs of the URDF (repeatable)
@@ -85,6 +85,15 @@ impl GripperArgs {
 }
 
 impl ObjectArgs {
+    /// The arguments that name the mesh file `path`, in metres.
+    pub fn mesh(path: PathBuf) -> ObjectArgs {
+        ObjectArgs {
+            object: OBJECT_NAMES[0].to_owned(),
+            mesh: Some(path),
+            unit_scale: 1.0,
+        }
+    }
+
     /// Loads the object.
     pub fn load(&self) -> CliResult<LoadedObject> {
         match &self.mesh {

@@ -111,7 +111,7 @@ impl Figure for Dispersion<'_> {
             let runs: Vec<_> = study.runs.iter().filter(|r| r.object == object).collect();
             let most = runs.iter().map(|r| r.stats.distinct_grasps).max().unwrap_or(0);
             let mut chart = ChartBuilder::on(panel)
-                .caption(study.objects[object].name, ("sans-serif", 22))
+                .caption(study.objects[object].name.as_str(), ("sans-serif", 22))
                 .margin(12)
                 .x_label_area_size(40)
                 .y_label_area_size(52)
