@@ -409,6 +409,38 @@ fn demos_then_learn_write_outputs_that_agree_with_the_library() {
     assert_eq!(std::fs::read(&csv).unwrap(), std::fs::read(&csv2).unwrap());
 }
 
+/// `experiment --mesh` studies a mesh file, named by its stem, without the bundled objects.
+#[test]
+#[cfg_attr(debug_assertions, ignore = "runs a small experiment: run in release")]
+fn experiment_studies_a_mesh_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = dir.path().join("my_plate.obj");
+    object_mesh("plate").unwrap().save_obj(&mesh).unwrap();
+    let out = dir.path().join("results");
+    graspmc_ok(&[
+        "experiment",
+        "--mesh",
+        path_arg(&mesh),
+        "--biases",
+        "weak",
+        "--c-values",
+        "0.05",
+        "--iterations",
+        "30",
+        "--rw-runs",
+        "1",
+        "--out",
+        path_arg(&out),
+    ]);
+    let (header, runs) = read_csv(&out.join("runs.csv"));
+    assert_eq!(runs.len(), 2, "one random walk and one Kameleon run");
+    assert!(
+        runs.iter()
+            .all(|run| run[column(&header, "object")] == "my_plate")
+    );
+    assert!(out.join("grasps-my_plate.png").is_file());
+}
+
 #[test]
 #[cfg_attr(debug_assertions, ignore = "runs a small experiment: run in release")]
 fn experiment_writes_every_output_and_does_not_depend_on_threads() {
