@@ -322,16 +322,10 @@ impl Gripper {
         Ok(())
     }
 
-    /// A finger's tip: its most distal link with collision geometry (the first of equals).
+    /// A finger's tip: its most distal link with collision geometry.
     fn tip(&self, finger: &Finger) -> usize {
-        finger
-            .links
-            .iter()
-            .copied()
-            .fold(None, |best: Option<usize>, link| match best {
-                Some(b) if self.model.depth(b) >= self.model.depth(link) => Some(b),
-                _ => Some(link),
-            })
+        self.model
+            .distal_link(finger.links.iter().copied())
             .unwrap_or(self.frame_link)
     }
 

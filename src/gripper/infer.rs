@@ -83,8 +83,6 @@ struct Reading<'a> {
 
 /// The fingers a reading finds.
 struct Fingers {
-    /// Per finger, the indices of its branches.
-    branches: Vec<Vec<usize>>,
     /// Per finger, its tip link.
     tips: Vec<usize>,
     /// Per finger, its spec.
@@ -184,13 +182,11 @@ impl Reading<'_> {
         let tips: Vec<usize> = groups.iter().map(|g| self.tip(branches, g)).collect();
         let specs = self.finger_specs(branches, &groups, &tips, &closing);
         let mut fingers = Fingers {
-            branches: Vec::new(),
             tips: Vec::new(),
             specs: Vec::new(),
         };
-        for ((group, tip), spec) in groups.into_iter().zip(tips).zip(specs) {
+        for (tip, spec) in tips.into_iter().zip(specs) {
             if !spec.joints.is_empty() {
-                fingers.branches.push(group);
                 fingers.tips.push(tip);
                 fingers.specs.push(spec);
             }
@@ -294,15 +290,11 @@ impl Reading<'_> {
         fingers
     }
 
-    /// The finger's tip: its most distal link with geometry (the first of equals).
+    /// The finger's tip: its most distal link with geometry.
     fn tip(&self, branches: &[Branch], finger: &[usize]) -> usize {
         let links = finger.iter().flat_map(|&b| branches[b].links.iter().copied());
-        let with_geometry = links.filter(|&l| !self.model.links()[l].collisions.is_empty());
-        with_geometry
-            .fold(None, |best: Option<usize>, l| match best {
-                Some(b) if self.model.depth(b) >= self.model.depth(l) => Some(b),
-                _ => Some(l),
-            })
+        self.model
+            .distal_link(links)
             .unwrap_or(branches[finger[0]].links[0])
     }
 
@@ -475,6 +467,16 @@ impl Reading<'_> {
 }
 
 impl GripperModel {
+    /// The most distal of `links` with collision geometry (the first of equal depth).
+    pub(crate) fn distal_link(&self, links: impl Iterator<Item = usize>) -> Option<usize> {
+        links
+            .filter(|&link| !self.links[link].collisions.is_empty())
+            .fold(None, |best: Option<usize>, link| match best {
+                Some(b) if self.depth(b) >= self.depth(link) => Some(b),
+                _ => Some(link),
+            })
+    }
+
     /// `link` and every link below it.
     pub(crate) fn subtree(&self, link: usize) -> Vec<usize> {
         let mut links = vec![link];
