@@ -9,23 +9,27 @@
 //! - `with_contacts`: poses whose fingers touch (check + closing + contacts + quality);
 //! - `quality_only`: the wrench-space quality of those poses' contacts by itself.
 //!
-//! The pairs: the bundled parallel-jaw gripper on the bundled pitcher, and the Franka hand on
-//! the YCB pitcher (15,728 triangles; needs ../shared/data). Run with
-//! `cargo bench --bench evaluate`.
+//! The pairs: the bundled parallel-jaw gripper on the bundled pitcher, and the real grippers of
+//! ../shared/data with their hand-checked specs (tests/data/specs) on the YCB pitcher (15,728
+//! triangles): the Franka hand, the Robotiq 2F-85 and 2F-140, the Barrett BH-282 and the Schunk
+//! SDH. Demonstrations approach along each gripper's own approach axis; for the Robotiq, Barrett
+//! and Schunk hands from depths reaching their fingers' length (−2 to +6 cm in 9 steps: the
+//! default −2 to +1 cm, kept for the parallel jaws, finds few or no grasps with long fingers). Run
+//! with `cargo bench --bench evaluate`; `-- <name>` picks pairs, e.g. `-- robotiq`.
 
-use std::path::Path;
 use std::sync::Arc;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use graspmc::evaluate::{
-    BuiltinEvaluator, BuiltinOptions, DemonstrationOptions, GraspEvaluator, GraspStatus, demonstrate,
-};
-use graspmc::gripper::{Gripper, UrdfOptions};
+use graspmc::evaluate::{BuiltinEvaluator, BuiltinOptions, GraspEvaluator, GraspStatus, demonstrate};
 use graspmc::object::{GraspObject, ObjectOptions};
-use graspmc::pose::{ChartVector, Pose};
+use graspmc::pose::Pose;
 use graspmc::quality::{self, Contact};
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+
+#[path = "../tests/common/real_grippers.rs"]
+mod real_grippers;
+use real_grippers::{REAL_GRIPPERS, demonstration_options, poses_around, real_gripper, ycb_pitcher};
 
 /// The poses of one gripper/object pair, sorted by verdict.
 struct PoseSets {
@@ -36,21 +40,11 @@ struct PoseSets {
     contacts: Vec<Vec<Contact>>,
 }
 
-fn pose_sets(evaluator: &BuiltinEvaluator, object: &GraspObject, seed: u64) -> PoseSets {
+fn pose_sets(evaluator: &BuiltinEvaluator, object: &GraspObject, long_fingers: bool, seed: u64) -> PoseSets {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let demos =
-        demonstrate(evaluator, object, &DemonstrationOptions::default(), &mut rng).expect("demonstrations");
-    let mixed: Vec<Pose> = (0..256)
-        .map(|i| {
-            let demo = &demos[i % demos.len()];
-            let mut delta = ChartVector::zeros();
-            for k in 0..6 {
-                let scale = if k < 3 { 0.01 } else { 0.15 };
-                delta[k] = scale * (rng.random::<f64>() * 2.0 - 1.0);
-            }
-            demo.pose.retract(&delta)
-        })
-        .collect();
+    let options = demonstration_options(evaluator.gripper(), long_fingers);
+    let demos = demonstrate(evaluator, object, &options, &mut rng).expect("demonstrations");
+    let mixed = poses_around(&demos, 256, &mut rng);
     let mut sets = PoseSets {
         mixed: mixed.clone(),
         collision: Vec::new(),
@@ -83,8 +77,14 @@ fn pose_sets(evaluator: &BuiltinEvaluator, object: &GraspObject, seed: u64) -> P
     sets
 }
 
-fn bench_pair(c: &mut Criterion, name: &str, evaluator: BuiltinEvaluator, object: Arc<GraspObject>) {
-    let sets = pose_sets(&evaluator, &object, 5);
+fn bench_pair(
+    c: &mut Criterion,
+    name: &str,
+    evaluator: BuiltinEvaluator,
+    object: Arc<GraspObject>,
+    long_fingers: bool,
+) {
+    let sets = pose_sets(&evaluator, &object, long_fingers, 5);
     let mut group = c.benchmark_group(format!("evaluate/{name}"));
     group.sample_size(20);
     for (set, poses) in [
@@ -121,28 +121,16 @@ fn bench_pair(c: &mut Criterion, name: &str, evaluator: BuiltinEvaluator, object
     group.finish();
 }
 
-fn franka_on_ycb_pitcher(c: &mut Criterion) {
-    let data = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data"));
-    if !data.is_dir() {
-        eprintln!("skipping the Franka benchmark: ../shared/data not found");
+fn real_grippers_on_ycb_pitcher(c: &mut Criterion) {
+    let Some(object) = ycb_pitcher() else {
+        eprintln!("skipping the real grippers: ../shared/data not found");
         return;
+    };
+    for (name, long_fingers) in REAL_GRIPPERS {
+        let gripper = real_gripper(name).expect("the gripper loads");
+        let evaluator = BuiltinEvaluator::new(gripper, object.clone(), BuiltinOptions::default()).unwrap();
+        bench_pair(c, &format!("{name}_ycb_pitcher"), evaluator, object.clone(), long_fingers);
     }
-    let gripper = Gripper::from_urdf_file(
-        &data.join("grippers/franka_hand/franka_hand.urdf"),
-        None,
-        &UrdfOptions::default(),
-    )
-    .expect("the Franka hand loads");
-    let object = Arc::new(
-        GraspObject::load(
-            &data.join("objects/019_pitcher_base.obj"),
-            &ObjectOptions::default(),
-        )
-        .expect("the pitcher loads"),
-    );
-    let evaluator =
-        BuiltinEvaluator::new(Arc::new(gripper), object.clone(), BuiltinOptions::default()).unwrap();
-    bench_pair(c, "franka_ycb_pitcher", evaluator, object);
 }
 
 fn bundled_gripper_on_bundled_pitcher(c: &mut Criterion) {
@@ -153,8 +141,8 @@ fn bundled_gripper_on_bundled_pitcher(c: &mut Criterion) {
     );
     let evaluator =
         BuiltinEvaluator::new(Arc::new(gripper), object.clone(), BuiltinOptions::default()).unwrap();
-    bench_pair(c, "bundled_pitcher", evaluator, object);
+    bench_pair(c, "bundled_pitcher", evaluator, object, false);
 }
 
-criterion_group!(benches, bundled_gripper_on_bundled_pitcher, franka_on_ycb_pitcher);
+criterion_group!(benches, bundled_gripper_on_bundled_pitcher, real_grippers_on_ycb_pitcher);
 criterion_main!(benches);

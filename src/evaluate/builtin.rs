@@ -1,26 +1,34 @@
 //! The built-in evaluator: a URDF gripper closed onto a mesh object with parry, then the Grasp
-//! Wrench Space quality (DESIGN §6).
+//! Wrench Space quality.
 //!
 //! For a grasp pose: the opened gripper is placed at the pose; any of its shapes intersecting
-//! the object or inside it is a [`GraspStatus::Collision`]. Each finger then closes on its own
-//! to its exact time of impact (the object stays put, as in GraspIt!'s autoGrasp and Dex-Net's
-//! jaws). A finger that closes fully without touching, or fewer than two contacts in all,
-//! gives [`GraspStatus::NoContact`]. The contacts of each finger (parry contact manifolds
-//! within the contact prediction; a finger face resting on an edge or vertex of the mesh
-//! pushes along the face's own normal, since the mesh has none there) are reduced to a few
-//! representative points and go to
+//! the object or inside it is a [`GraspStatus::Collision`]. Each finger then closes on its own,
+//! in the spec's order, to its first contact with the object, the palm or another finger (at
+//! that finger's current closure); the object stays put, as in GraspIt!'s autoGrasp and
+//! Dex-Net's jaws. A finger that closes fully without touching anything, or that stops on the
+//! palm or another finger before it reaches the object (it cannot press on the object), gives
+//! [`GraspStatus::NoContact`], as do fewer than two contacts in all. The contacts of each
+//! finger (parry contact manifolds within the contact prediction; a finger face resting on an
+//! edge or vertex of the mesh pushes along the face's own normal, since the mesh has none
+//! there) are reduced to a few representative points and go to
 //! [`quality::evaluate`](crate::quality::evaluate) with the object's centre of mass as torque
 //! reference and its ρ as torque scale; ε = 0 gives [`GraspStatus::NoForceClosure`].
+//!
+//! The gripper's link meshes are queried as their convex hulls or convex decompositions
+//! ([`QueryShapes`]) unless [`BuiltinOptions::exact_link_meshes`] is set; the object is always
+//! its exact triangle mesh.
 
 use std::sync::Arc;
 
 use super::closing::{
-    ClosingResolution, MovingShape, inside_object, linear_time_of_impact, scanned_time_of_impact,
+    ClosingPlan, ClosingResolution, Impact, Obstacle, Stop, advancing_time_of_impact, inside_object,
+    linear_time_of_impact, near_object,
 };
 use super::contacts::{representative_contacts, touching_points};
+use super::proximity::intersects_object;
 use super::{EvaluateError, GraspEvaluation, GraspEvaluator, GraspStatus};
 use crate::geometry::{to_parry_pose, to_parry_vector};
-use crate::gripper::{CollisionShape, Gripper};
+use crate::gripper::{Gripper, QueryShape, QueryShapes};
 use crate::object::GraspObject;
 use crate::pose::Pose;
 use crate::quality::{self, GwsParams};
@@ -35,23 +43,28 @@ pub struct BuiltinOptions {
     pub contact_prediction: f64,
     /// At most this many representative contacts per finger (at least 1).
     pub contacts_per_finger: usize,
-    /// Scan step of non-prismatic fingers: the largest motion of a shape point between two
-    /// intersection tests (metres).
+    /// Reach of a non-prismatic finger's closing steps: gaps up to this size between a finger
+    /// shape and what it may hit are measured exactly, and a farther shape advances by this
+    /// much per step (metres).
     pub closing_step: f64,
-    /// Where the bisection of a non-prismatic finger's impact stops (metres of motion).
+    /// A non-prismatic finger stops when it comes this close to what it hits (metres).
     pub closing_tolerance: f64,
+    /// Query the link meshes themselves rather than their convex hulls or decompositions
+    /// (slower; contacts then lie on the meshes' own faces).
+    pub exact_link_meshes: bool,
 }
 
 impl Default for BuiltinOptions {
-    /// μ = 0.5 with 8 cone edges, 0.5 mm contact prediction, 4 contacts per finger, 1 mm scan
-    /// steps refined to 1 µm.
+    /// μ = 0.5 with 8 cone edges, 0.5 mm contact prediction, 4 contacts per finger, closing
+    /// steps reaching 5 mm that stop within 1 µm, convex stand-ins of the link meshes.
     fn default() -> Self {
         Self {
             gws: GwsParams::default(),
             contact_prediction: 5e-4,
             contacts_per_finger: 4,
-            closing_step: 1e-3,
+            closing_step: 5e-3,
             closing_tolerance: 1e-6,
+            exact_link_meshes: false,
         }
     }
 }
@@ -62,6 +75,8 @@ pub struct BuiltinEvaluator {
     gripper: Arc<Gripper>,
     object: Arc<GraspObject>,
     options: BuiltinOptions,
+    shapes: Arc<QueryShapes>,
+    plan: Arc<ClosingPlan>,
 }
 
 impl BuiltinEvaluator {
@@ -107,10 +122,14 @@ impl BuiltinEvaluator {
                 "contacts_per_finger is 0; it must be at least 1".into(),
             ));
         }
+        let shapes = gripper.query_shapes(options.exact_link_meshes);
+        let plan = Arc::new(ClosingPlan::new(&gripper, &shapes)?);
         Ok(BuiltinEvaluator {
             gripper,
             object,
             options,
+            shapes,
+            plan,
         })
     }
 
@@ -129,37 +148,40 @@ impl BuiltinEvaluator {
         &self.options
     }
 
+    /// The gripper's collision shapes as this evaluator queries them.
+    pub fn query_shapes(&self) -> &Arc<QueryShapes> {
+        &self.shapes
+    }
+
     /// Every collision shape of `links` with its pose in the object frame.
     fn placed_shapes<'a>(
         &'a self,
         grasp: &Pose,
         links: &[usize],
         link_poses: &[Pose],
-    ) -> impl Iterator<Item = (&'a CollisionShape, Pose)> + 'a {
-        let model = self.gripper.model();
+    ) -> impl Iterator<Item = (&'a QueryShape, Pose)> + 'a {
         let placed: Vec<(usize, Pose)> = links
             .iter()
             .map(|&link| (link, grasp.compose(&link_poses[link])))
             .collect();
         placed.into_iter().flat_map(move |(link, link_pose)| {
-            model.links()[link]
-                .collisions
+            self.shapes.shapes()[self.shapes.of_link(link)]
                 .iter()
-                .map(move |collision| (collision, link_pose.compose(&collision.origin)))
+                .map(move |shape| (shape, link_pose.compose(&shape.origin)))
         })
     }
 
     /// Whether the opened gripper at `grasp` touches or encloses the object, or is inside it.
     fn collides(&self, grasp: &Pose, link_poses: &[Pose]) -> Result<bool, EvaluateError> {
         let all_links: Vec<usize> = (0..self.gripper.model().links().len()).collect();
-        let object_pose = parry3d_f64::math::Pose::IDENTITY;
         let com = to_parry_vector(&self.object.center_of_mass());
         for (collision, pose) in self.placed_shapes(grasp, &all_links, link_poses) {
-            // The cheap tests first: a shape whose origin is inside the object (a deep
-            // penetration, where the surface-pair search of the intersection test is costly),
-            // then the object inside a shape's bounding box.
-            if inside_object(&self.object, pose.position()) {
-                return Ok(true);
+            // The cheap tests first: a bounding sphere clear of the object's box, then the
+            // object inside a shape's bounding box, then the shape crossing the object's
+            // surface. A shape that does not cross it is wholly inside or outside the object:
+            // one point of it tells which.
+            if !near_object(collision, &pose, &self.object) {
+                continue;
             }
             let parry_pose = to_parry_pose(&pose);
             let encloses_object = collision
@@ -167,20 +189,79 @@ impl BuiltinEvaluator {
                 .compute_aabb(&parry_pose)
                 .contains_local_point(com)
                 && collision.shape.contains_point(&parry_pose, com);
-            let hit = encloses_object
-                || parry3d_f64::query::intersection_test(
-                    &parry_pose,
-                    collision.shape.as_ref(),
-                    &object_pose,
-                    self.object.trimesh(),
-                )
-                .map_err(|unsupported| EvaluateError::Geometry(format!("{unsupported:?}")))?
-                .intersecting;
-            if hit {
+            if encloses_object
+                || intersects_object(collision, &pose, &self.object)?
+                || inside_object(&self.object, &pose.transform_point(&collision.surface_point))
+            {
                 return Ok(true);
             }
         }
         Ok(false)
+    }
+
+    /// Closes finger `index` from the current closures `closure` (whose link poses are
+    /// `link_poses`) to where it stops, if it does.
+    fn close_finger(
+        &self,
+        grasp: &Pose,
+        index: usize,
+        closure: &[f64],
+        link_poses: &[Pose],
+    ) -> Result<Option<Impact>, EvaluateError> {
+        let finger = &self.gripper.fingers()[index];
+        let movers = &self.plan.movers[index];
+        let shapes = self.shapes.shapes();
+        let obstacles: Vec<Obstacle> = (0..shapes.len())
+            .filter(|&shape| movers.iter().any(|mover| self.plan.is_tested(mover.shape, shape)))
+            .map(|shape| Obstacle {
+                index: shape,
+                shape: &shapes[shape],
+                pose: grasp
+                    .compose(&link_poses[shapes[shape].link])
+                    .compose(&shapes[shape].origin),
+            })
+            .collect();
+        let mut closure = closure.to_vec();
+        // The pose of each moving shape at closure t: the links' poses computed once per t.
+        let mut poses_at = |t: f64, out: &mut Vec<Pose>| {
+            closure[index] = t;
+            let poses = self
+                .gripper
+                .link_poses_in_frame(&self.gripper.joint_values(&closure));
+            out.clear();
+            out.extend(movers.iter().map(|mover| {
+                let shape = &shapes[mover.shape];
+                grasp.compose(&poses[shape.link]).compose(&shape.origin)
+            }));
+        };
+        if finger.is_linear {
+            let (mut start, mut end) = (Vec::new(), Vec::new());
+            poses_at(0.0, &mut start);
+            poses_at(1.0, &mut end);
+            linear_time_of_impact(
+                &self.shapes,
+                movers,
+                &start,
+                &end,
+                &obstacles,
+                &self.plan,
+                &self.object,
+            )
+        } else {
+            let resolution = ClosingResolution {
+                reach: self.options.closing_step,
+                tolerance: self.options.closing_tolerance,
+            };
+            advancing_time_of_impact(
+                &self.shapes,
+                movers,
+                &mut poses_at,
+                &obstacles,
+                &self.plan,
+                &self.object,
+                resolution,
+            )
+        }
     }
 }
 
@@ -205,57 +286,23 @@ impl GraspEvaluator for BuiltinEvaluator {
                 self.gripper.joint_values(&closure),
             ));
         }
-        let resolution = ClosingResolution {
-            step: self.options.closing_step,
-            tolerance: self.options.closing_tolerance,
-        };
         let mut all_touch = true;
-        for (index, finger) in fingers.iter().enumerate() {
-            // The pose of each of this finger's shapes at closure t, the other fingers open.
-            let shapes: Vec<(&CollisionShape, usize)> = finger
-                .links
-                .iter()
-                .flat_map(|&link| {
-                    self.gripper.model().links()[link]
-                        .collisions
-                        .iter()
-                        .map(move |c| (c, link))
-                })
-                .collect();
-            let pose_functions: Vec<Box<dyn Fn(f64) -> Pose + '_>> = shapes
-                .iter()
-                .map(|&(collision, link)| {
-                    let gripper = &self.gripper;
-                    let finger_count = fingers.len();
-                    Box::new(move |t: f64| {
-                        let mut closure = vec![0.0; finger_count];
-                        closure[index] = t;
-                        let poses = gripper.link_poses_in_frame(&gripper.joint_values(&closure));
-                        grasp.compose(&poses[link]).compose(&collision.origin)
-                    }) as Box<dyn Fn(f64) -> Pose + '_>
-                })
-                .collect();
-            let moving: Vec<MovingShape> = shapes
-                .iter()
-                .zip(&pose_functions)
-                .map(|(&(collision, _), pose_at)| MovingShape {
-                    shape: collision.shape.as_ref(),
-                    pose_at: pose_at.as_ref(),
-                    radius: collision.shape.compute_local_bounding_sphere().radius(),
-                })
-                .collect();
-            let impact = if finger.is_linear {
-                linear_time_of_impact(&moving, &self.object)?
-            } else {
-                scanned_time_of_impact(&moving, &self.object, resolution)?
-            };
-            match impact {
-                Some(t) => closure[index] = t,
+        let mut link_poses = open_poses;
+        for index in 0..fingers.len() {
+            match self.close_finger(grasp, index, &closure, &link_poses)? {
+                Some(Impact { t, stop }) => {
+                    closure[index] = t;
+                    // A finger stopped by the palm or another finger cannot press on the object.
+                    all_touch &= stop == Stop::Object;
+                }
                 None => {
                     closure[index] = 1.0;
                     all_touch = false;
                 }
             }
+            link_poses = self
+                .gripper
+                .link_poses_in_frame(&self.gripper.joint_values(&closure));
         }
         let joint_values = self.gripper.joint_values(&closure);
         if !all_touch {

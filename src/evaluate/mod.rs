@@ -7,6 +7,7 @@ mod closing;
 mod contacts;
 mod demonstration;
 mod evaluation;
+mod proximity;
 
 pub use builtin::{BuiltinEvaluator, BuiltinOptions};
 pub use callback::{ContactCallbackEvaluator, QualityCallbackEvaluator};

@@ -91,11 +91,18 @@ pub struct gmc_evaluator_options {
     pub contact_prediction: f64,
     /// At most this many representative contacts per finger (>= 1).
     pub contacts_per_finger: u32,
-    /// Scan step of revolute fingers: largest motion of a shape point per step (metres).
+    /// Reach of a revolute finger's closing steps: gaps up to this size are measured exactly,
+    /// a farther shape advances by this much per step (metres, > 0).
     pub closing_step: f64,
-    /// Bisection tolerance of a revolute finger's impact (metres of motion).
+    /// A revolute finger stops this close to what it hits (metres, > 0).
     pub closing_tolerance: f64,
+    /// 1: query the link meshes themselves; 0: their convex hulls or decompositions (faster).
+    /// Other values are refused. Added after the first layout: an older caller's struct gets 0.
+    pub exact_link_meshes: u32,
 }
+
+/// The first published layout of `gmc_evaluator_options` ended after `closing_tolerance`.
+const EVALUATOR_OPTIONS_MINIMUM: usize = std::mem::offset_of!(gmc_evaluator_options, closing_tolerance) + 8;
 
 impl Default for gmc_evaluator_options {
     fn default() -> Self {
@@ -107,6 +114,7 @@ impl Default for gmc_evaluator_options {
             contacts_per_finger: rust.contacts_per_finger as u32,
             closing_step: rust.closing_step,
             closing_tolerance: rust.closing_tolerance,
+            exact_link_meshes: u32::from(rust.exact_link_meshes),
         }
     }
 }
@@ -263,7 +271,7 @@ pub unsafe extern "C" fn gmc_evaluator_new_builtin(
                 read_sized(
                     options,
                     gmc_evaluator_options::default(),
-                    std::mem::size_of::<gmc_evaluator_options>(),
+                    EVALUATOR_OPTIONS_MINIMUM,
                     "options",
                 )
             }?
@@ -276,6 +284,16 @@ pub unsafe extern "C" fn gmc_evaluator_new_builtin(
             contacts_per_finger: raw.contacts_per_finger as usize,
             closing_step: raw.closing_step,
             closing_tolerance: raw.closing_tolerance,
+            exact_link_meshes: match raw.exact_link_meshes {
+                0 => false,
+                1 => true,
+                other => {
+                    return Err(FfiError::invalid_argument(
+                        "options",
+                        format!("exact_link_meshes is {other}; it must be 0 or 1"),
+                    ));
+                }
+            },
         };
         let evaluator = BuiltinEvaluator::new(gripper, object, options).map_err(evaluate_error)?;
         // SAFETY: per the contract.

@@ -2,9 +2,11 @@
 //! finger closure.
 
 use std::path::Path;
+use std::sync::{Arc, OnceLock};
 
 use nalgebra::{Unit, Vector3};
 
+use super::collision::QueryShapes;
 use super::error::{GripperError, GripperErrorKind};
 use super::model::{GripperModel, JointKind};
 use super::spec::GraspSpec;
@@ -40,6 +42,8 @@ pub struct Gripper {
     root_in_frame: Pose,
     /// Links with collision shapes that no finger moves (the palm).
     palm_links: Vec<usize>,
+    /// The convex stand-ins of the collision shapes, made on first use.
+    convex_shapes: OnceLock<Arc<QueryShapes>>,
 }
 
 impl Gripper {
@@ -183,6 +187,7 @@ impl Gripper {
             finger_driven,
             root_in_frame: Pose::identity(),
             palm_links,
+            convex_shapes: OnceLock::new(),
         };
         let open = gripper.joint_values(&vec![0.0; gripper.fingers.len()]);
         gripper.root_in_frame = gripper.model.link_poses(&open)[frame_link].inverse();
@@ -217,6 +222,18 @@ impl Gripper {
     /// Links with collision shapes that no finger moves.
     pub fn palm_links(&self) -> &[usize] {
         &self.palm_links
+    }
+
+    /// The collision shapes as the evaluator queries them: the link meshes themselves when
+    /// `exact_meshes` holds, else their convex hulls or decompositions (see [`QueryShapes`]),
+    /// made once per gripper (V-HACD takes up to a second a link) and then shared.
+    pub fn query_shapes(&self, exact_meshes: bool) -> Arc<QueryShapes> {
+        if exact_meshes {
+            return Arc::new(QueryShapes::new(&self.model, true));
+        }
+        self.convex_shapes
+            .get_or_init(|| Arc::new(QueryShapes::new(&self.model, false)))
+            .clone()
     }
 
     /// Every joint value for finger closures `closure` (one per finger, 0 = open, 1 = closed):
