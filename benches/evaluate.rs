@@ -13,8 +13,8 @@
 //! ../shared/data with their hand-checked specs (tests/data/specs) on the YCB pitcher (15,728
 //! triangles): the Franka hand, the Robotiq 2F-85 and 2F-140, the Barrett BH-282 and the Schunk
 //! SDH. Demonstrations approach along each gripper's own approach axis; for the Robotiq, Barrett
-//! and Schunk hands from depths reaching their fingers' length (−2 to +6 cm in 9 steps: the
-//! default −2 to +1 cm, kept for the parallel jaws, finds few or no grasps with long fingers). Run
+//! and Schunk hands with the gripper frame held back by the fingers' reach (the default depths,
+//! −2 to +1 cm, kept for the Franka hand, put a hand's palm into the object: no demonstration). Run
 //! with `cargo bench --bench evaluate`; `-- <name>` picks pairs, e.g. `-- robotiq`.
 
 use std::sync::Arc;
@@ -28,6 +28,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 #[path = "../tests/common/real_grippers.rs"]
+#[allow(dead_code)] // each user takes the part it needs
 mod real_grippers;
 use real_grippers::{REAL_GRIPPERS, demonstration_options, poses_around, real_gripper, ycb_pitcher};
 
@@ -129,7 +130,13 @@ fn real_grippers_on_ycb_pitcher(c: &mut Criterion) {
     for (name, long_fingers) in REAL_GRIPPERS {
         let gripper = real_gripper(name).expect("the gripper loads");
         let evaluator = BuiltinEvaluator::new(gripper, object.clone(), BuiltinOptions::default()).unwrap();
-        bench_pair(c, &format!("{name}_ycb_pitcher"), evaluator, object.clone(), long_fingers);
+        bench_pair(
+            c,
+            &format!("{name}_ycb_pitcher"),
+            evaluator,
+            object.clone(),
+            long_fingers,
+        );
     }
 }
 
@@ -144,5 +151,9 @@ fn bundled_gripper_on_bundled_pitcher(c: &mut Criterion) {
     bench_pair(c, "bundled_pitcher", evaluator, object, false);
 }
 
-criterion_group!(benches, bundled_gripper_on_bundled_pitcher, real_grippers_on_ycb_pitcher);
+criterion_group!(
+    benches,
+    bundled_gripper_on_bundled_pitcher,
+    real_grippers_on_ycb_pitcher
+);
 criterion_main!(benches);

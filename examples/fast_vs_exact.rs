@@ -12,6 +12,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 #[path = "../tests/common/real_grippers.rs"]
+#[allow(dead_code)] // each user takes the part it needs
 mod real_grippers;
 use real_grippers::{REAL_GRIPPERS, compare, demonstration_options, poses_around, real_gripper, ycb_pitcher};
 
@@ -42,15 +43,26 @@ fn main() {
         };
         let exact = BuiltinEvaluator::new(gripper.clone(), Arc::clone(&object), exact_options).unwrap();
         let mut rng = ChaCha8Rng::seed_from_u64(7);
-        let demos = demonstrate(&fast, &object, &demonstration_options(&gripper, long_fingers), &mut rng)
-            .expect("demonstrations");
+        let demos = demonstrate(
+            &fast,
+            &object,
+            &demonstration_options(&gripper, long_fingers),
+            &mut rng,
+        )
+        .expect("demonstrations");
         let poses = poses_around(&demos, count, &mut rng);
         let agreement = compare(&fast, &exact, &poses);
         let totals = |by_fast: bool| {
             (0..4)
                 .map(|k| {
                     let total: usize = (0..4)
-                        .map(|j| if by_fast { agreement.confusion[k][j] } else { agreement.confusion[j][k] })
+                        .map(|j| {
+                            if by_fast {
+                                agreement.confusion[k][j]
+                            } else {
+                                agreement.confusion[j][k]
+                            }
+                        })
                         .sum();
                     total.to_string()
                 })

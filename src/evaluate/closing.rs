@@ -211,12 +211,19 @@ pub(crate) struct Obstacle<'a> {
 
 /// The distance from `point` to the box (0 inside).
 fn box_distance(bounds: &BoundingBox, point: &Vector3<f64>) -> f64 {
-    let outside = (bounds.min - point).sup(&(point - bounds.max)).sup(&Vector3::zeros());
+    let outside = (bounds.min - point)
+        .sup(&(point - bounds.max))
+        .sup(&Vector3::zeros());
     outside.norm()
 }
 
 /// A lower bound of the gap between a placed shape and the object, exact below `reach`.
-fn object_gap(shape: &QueryShape, pose: &Pose, object: &GraspObject, reach: f64) -> Result<f64, EvaluateError> {
+fn object_gap(
+    shape: &QueryShape,
+    pose: &Pose,
+    object: &GraspObject,
+    reach: f64,
+) -> Result<f64, EvaluateError> {
     let centre = pose.transform_point(&shape.sphere_center);
     let bound = box_distance(object.bounds(), &centre) - shape.sphere_radius;
     if bound >= reach {
@@ -226,7 +233,12 @@ fn object_gap(shape: &QueryShape, pose: &Pose, object: &GraspObject, reach: f64)
 }
 
 /// A lower bound of the gap between a placed shape and an obstacle, exact below `reach`.
-fn obstacle_gap(shape: &QueryShape, pose: &Pose, obstacle: &Obstacle, reach: f64) -> Result<f64, EvaluateError> {
+fn obstacle_gap(
+    shape: &QueryShape,
+    pose: &Pose,
+    obstacle: &Obstacle,
+    reach: f64,
+) -> Result<f64, EvaluateError> {
     let centre = pose.transform_point(&shape.sphere_center);
     let other_centre = obstacle.pose.transform_point(&obstacle.shape.sphere_center);
     let bound = (centre - other_centre).norm() - shape.sphere_radius - obstacle.shape.sphere_radius;

@@ -27,7 +27,11 @@ pub(crate) fn geometry_error(unsupported: impl std::fmt::Debug) -> EvaluateError
 
 /// The object's triangles whose boxes meet `local_box` placed at `pose` (object frame), in
 /// the frame of the box and the object frame both.
-fn candidates<'a>(object: &'a GraspObject, pose: &ParryPose, local_box: Aabb) -> impl Iterator<Item = Triangle> + 'a {
+fn candidates<'a>(
+    object: &'a GraspObject,
+    pose: &ParryPose,
+    local_box: Aabb,
+) -> impl Iterator<Item = Triangle> + 'a {
     let world_box = local_box.transform_by(pose);
     let inverse = pose.inverse();
     let mesh = object.trimesh();
@@ -44,7 +48,10 @@ fn candidates<'a>(object: &'a GraspObject, pose: &ParryPose, local_box: Aabb) ->
 }
 
 /// Each convex piece of `shape` placed at `pose` (object frame).
-fn placed_pieces<'a>(shape: &'a QueryShape, pose: &Pose) -> impl Iterator<Item = (ParryPose, &'a dyn Shape)> + 'a {
+fn placed_pieces<'a>(
+    shape: &'a QueryShape,
+    pose: &Pose,
+) -> impl Iterator<Item = (ParryPose, &'a dyn Shape)> + 'a {
     let placed = to_parry_pose(pose);
     shape
         .pieces
@@ -53,7 +60,11 @@ fn placed_pieces<'a>(shape: &'a QueryShape, pose: &Pose) -> impl Iterator<Item =
 }
 
 /// Whether `shape` at `pose` (object frame) intersects the object's surface.
-pub(crate) fn intersects_object(shape: &QueryShape, pose: &Pose, object: &GraspObject) -> Result<bool, EvaluateError> {
+pub(crate) fn intersects_object(
+    shape: &QueryShape,
+    pose: &Pose,
+    object: &GraspObject,
+) -> Result<bool, EvaluateError> {
     if shape.pieces.is_empty() {
         let hit = query::intersection_test(
             &to_parry_pose(pose),
@@ -78,7 +89,12 @@ pub(crate) fn intersects_object(shape: &QueryShape, pose: &Pose, object: &GraspO
 
 /// The gap between `shape` at `pose` and the object's surface when it is below `reach`, else
 /// `reach` (0 when they touch or overlap).
-pub(crate) fn object_gap(shape: &QueryShape, pose: &Pose, object: &GraspObject, reach: f64) -> Result<f64, EvaluateError> {
+pub(crate) fn object_gap(
+    shape: &QueryShape,
+    pose: &Pose,
+    object: &GraspObject,
+    reach: f64,
+) -> Result<f64, EvaluateError> {
     if shape.pieces.is_empty() {
         let contact = query::contact(
             &to_parry_pose(pose),
@@ -127,9 +143,17 @@ pub(crate) fn object_impact(
             max_time_of_impact: before,
             ..options
         };
-        query::cast_shapes(pose, velocity, piece, &ParryPose::IDENTITY, still, target, options)
-            .map(|hit| hit.map(|hit| hit.time_of_impact))
-            .map_err(geometry_error)
+        query::cast_shapes(
+            pose,
+            velocity,
+            piece,
+            &ParryPose::IDENTITY,
+            still,
+            target,
+            options,
+        )
+        .map(|hit| hit.map(|hit| hit.time_of_impact))
+        .map_err(geometry_error)
     };
     if shape.pieces.is_empty() {
         return cast(&to_parry_pose(start), shape.shape.as_ref(), object.trimesh(), 1.0);
@@ -138,7 +162,10 @@ pub(crate) fn object_impact(
     for (piece_pose, piece) in placed_pieces(shape, start) {
         let local_box = piece.compute_local_aabb();
         let local_travel = piece_pose.rotation.inverse() * velocity;
-        let swept = local_box.merged(&Aabb::new(local_box.mins + local_travel, local_box.maxs + local_travel));
+        let swept = local_box.merged(&Aabb::new(
+            local_box.mins + local_travel,
+            local_box.maxs + local_travel,
+        ));
         for triangle in candidates(object, &piece_pose, swept) {
             // Only an earlier impact than the first found so far matters.
             if let Some(time) = cast(&piece_pose, piece, &triangle, first.unwrap_or(1.0))? {

@@ -97,7 +97,9 @@ impl QueryShapes {
                 let (shape, representation) = match (&collision.geometry, collision.shape.as_trimesh()) {
                     (CollisionGeometry::Mesh { .. }, Some(mesh)) if !exact_meshes => convex_stand_in(mesh)
                         .unwrap_or_else(|| (collision.shape.clone(), ShapeRepresentation::Mesh)),
-                    (CollisionGeometry::Mesh { .. }, _) => (collision.shape.clone(), ShapeRepresentation::Mesh),
+                    (CollisionGeometry::Mesh { .. }, _) => {
+                        (collision.shape.clone(), ShapeRepresentation::Mesh)
+                    }
                     _ => (collision.shape.clone(), ShapeRepresentation::Primitive),
                 };
                 let sphere = shape.compute_local_bounding_sphere();
@@ -111,9 +113,9 @@ impl QueryShapes {
                     }
                 };
                 let surface_point = match (pieces.first(), shape.as_trimesh()) {
-                    (Some((piece_pose, piece)), _) => piece
-                        .as_support_map()
-                        .map(|support| piece_pose.transform_point(support.local_support_point(ParryVector::X))),
+                    (Some((piece_pose, piece)), _) => piece.as_support_map().map(|support| {
+                        piece_pose.transform_point(support.local_support_point(ParryVector::X))
+                    }),
                     (None, Some(mesh)) => mesh.vertices().first().copied(),
                     (None, None) => None,
                 }
@@ -153,7 +155,9 @@ fn convex_stand_in(mesh: &TriMesh) -> Option<(SharedShape, ShapeRepresentation)>
         return Some((SharedShape::new(hull), ShapeRepresentation::ConvexHull));
     }
     let decomposition = SharedShape::convex_decomposition(mesh.vertices(), mesh.indices());
-    let pieces = decomposition.as_compound().map_or(0, |compound| compound.shapes().len());
+    let pieces = decomposition
+        .as_compound()
+        .map_or(0, |compound| compound.shapes().len());
     (pieces > 0).then_some((decomposition, ShapeRepresentation::ConvexDecomposition))
 }
 

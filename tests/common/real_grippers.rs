@@ -34,26 +34,54 @@ pub fn real_gripper(name: &str) -> Option<Arc<Gripper>> {
     let spec_file = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/data/specs/{name}.toml"));
     let spec = GraspSpec::from_toml_file(&spec_file).expect("the spec loads");
     let urdf = data.join(format!("grippers/{name}/{name}.urdf"));
-    let gripper = Gripper::from_urdf_file(&urdf, Some(spec), &UrdfOptions::default()).expect("the gripper loads");
+    let gripper =
+        Gripper::from_urdf_file(&urdf, Some(spec), &UrdfOptions::default()).expect("the gripper loads");
     Some(Arc::new(gripper))
 }
 
 /// The YCB pitcher (15,728 triangles); `None` without the data.
 pub fn ycb_pitcher() -> Option<Arc<GraspObject>> {
     let path = shared_data()?.join("objects/019_pitcher_base.obj");
-    Some(Arc::new(GraspObject::load(&path, &ObjectOptions::default()).expect("the pitcher loads")))
+    Some(Arc::new(
+        GraspObject::load(&path, &ObjectOptions::default()).expect("the pitcher loads"),
+    ))
 }
 
-/// The demonstration search for `gripper`: along its approach axis, and for long fingers from
-/// depths reaching their length (−2 to +6 cm in 9 steps; the default −2 to +1 cm suits a
-/// parallel jaw and finds few or no grasps of a hand).
+/// How far the open gripper reaches along its approach axis from its frame (metres): the
+/// largest coordinate along the axis of any corner of its shapes' bounding boxes.
+pub fn approach_reach(gripper: &Gripper) -> f64 {
+    let axis = gripper.approach_axis().into_inner();
+    let open = gripper.link_poses_in_frame(&gripper.joint_values(&vec![0.0; gripper.fingers().len()]));
+    let shapes = gripper.query_shapes(false);
+    shapes
+        .shapes()
+        .iter()
+        .map(|shape| {
+            let pose = graspmc::geometry::to_parry_pose(&open[shape.link].compose(&shape.origin));
+            let bounds = shape.shape.compute_aabb(&pose);
+            let [low, high] = [bounds.mins, bounds.maxs].map(graspmc::geometry::from_parry_vector);
+            (0..8)
+                .map(|corner| {
+                    let pick = |bit: usize, k: usize| if corner & bit == 0 { low[k] } else { high[k] };
+                    nalgebra::Vector3::new(pick(1, 0), pick(2, 1), pick(4, 2)).dot(&axis)
+                })
+                .fold(f64::NEG_INFINITY, f64::max)
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The demonstration search for `gripper`: along its approach axis, and for long fingers with
+/// the gripper frame held back by the fingers' reach (the finger tips from 1 cm short of the
+/// surface point to 7 cm past it, in 9 steps; the default −2 to +1 cm suits a parallel jaw
+/// whose frame is between its fingertips, and puts a hand's palm into the object).
 pub fn demonstration_options(gripper: &Gripper, long_fingers: bool) -> DemonstrationOptions {
     let mut options = DemonstrationOptions {
         approach_axis: *gripper.approach_axis(),
         ..DemonstrationOptions::default()
     };
     if long_fingers {
-        options.depth_range = (-0.02, 0.06);
+        let reach = approach_reach(gripper);
+        options.depth_range = (-reach - 0.01, -reach + 0.07);
         options.depth_steps = 9;
     }
     options
@@ -143,6 +171,9 @@ pub fn compare(
         }
     }
     differences.sort_by(f64::total_cmp);
-    agreement.median_epsilon_difference = differences.get(differences.len() / 2).copied().unwrap_or(f64::NAN);
+    agreement.median_epsilon_difference = differences
+        .get(differences.len() / 2)
+        .copied()
+        .unwrap_or(f64::NAN);
     agreement
 }
