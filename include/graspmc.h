@@ -187,6 +187,18 @@
 #define GMC_ABI_VERSION 1
 
 /**
+ * The largest distance from a link mesh's convex hull to the mesh for which the hull stands
+ * in for the mesh (metres).
+ */
+#define HULL_TOLERANCE 1e-3
+
+/**
+ * The largest spacing of the points on each hull face at which the hull's distance to its
+ * mesh is measured (metres).
+ */
+#define HULL_SAMPLE_SPACING 5e-4
+
+/**
  * The result of a graspmc C function: `GMC_STATUS_OK` (0) or the kind of failure; the
  * thread-local last-error message (`gmc_last_error_message`) says what exactly went wrong.
  *
@@ -337,13 +349,19 @@ typedef struct gmc_evaluator_options {
    */
   uint32_t contacts_per_finger;
   /**
-   * Scan step of revolute fingers: largest motion of a shape point per step (metres).
+   * Reach of a revolute finger's closing steps: gaps up to this size are measured exactly,
+   * a farther shape advances by this much per step (metres, > 0).
    */
   double closing_step;
   /**
-   * Bisection tolerance of a revolute finger's impact (metres of motion).
+   * A revolute finger stops this close to what it hits (metres, > 0).
    */
   double closing_tolerance;
+  /**
+   * 1: query the link meshes themselves; 0: their convex hulls or decompositions (faster).
+   * Other values are refused. Added after the first layout: an older caller's struct gets 0.
+   */
+  uint32_t exact_link_meshes;
 } gmc_evaluator_options;
 
 /**
