@@ -41,10 +41,22 @@ struct PoseSets {
     contacts: Vec<Vec<Contact>>,
 }
 
-fn pose_sets(evaluator: &BuiltinEvaluator, object: &GraspObject, long_fingers: bool, seed: u64) -> PoseSets {
+/// The pose sets of a pair; `None` (said on stderr) when no demonstration is found.
+fn pose_sets(
+    evaluator: &BuiltinEvaluator,
+    object: &GraspObject,
+    long_fingers: bool,
+    seed: u64,
+) -> Option<PoseSets> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let options = demonstration_options(evaluator.gripper(), long_fingers);
-    let demos = demonstrate(evaluator, object, &options, &mut rng).expect("demonstrations");
+    let demos = match demonstrate(evaluator, object, &options, &mut rng) {
+        Ok(demos) => demos,
+        Err(error) => {
+            eprintln!("no poses: the demonstration search failed: {error}");
+            return None;
+        }
+    };
     let mixed = poses_around(&demos, 256, &mut rng);
     let mut sets = PoseSets {
         mixed: mixed.clone(),
@@ -75,7 +87,7 @@ fn pose_sets(evaluator: &BuiltinEvaluator, object: &GraspObject, long_fingers: b
             .filter(|p| evaluator.evaluate(p).unwrap().status == GraspStatus::Valid)
             .count()
     );
-    sets
+    Some(sets)
 }
 
 fn bench_pair(
@@ -85,7 +97,9 @@ fn bench_pair(
     object: Arc<GraspObject>,
     long_fingers: bool,
 ) {
-    let sets = pose_sets(&evaluator, &object, long_fingers, 5);
+    let Some(sets) = pose_sets(&evaluator, &object, long_fingers, 5) else {
+        return;
+    };
     let mut group = c.benchmark_group(format!("evaluate/{name}"));
     group.sample_size(20);
     for (set, poses) in [

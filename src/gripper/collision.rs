@@ -119,7 +119,7 @@ impl QueryShapes {
                     (None, Some(mesh)) => mesh.vertices().first().copied(),
                     (None, None) => None,
                 }
-                .map_or_else(|| sphere.center(), |point| point);
+                .unwrap_or_else(|| sphere.center());
                 shapes.push(QueryShape {
                     link: index,
                     origin: collision.origin,
