@@ -187,18 +187,6 @@
 #define GMC_ABI_VERSION 1
 
 /**
- * The largest distance from a link mesh's convex hull to the mesh for which the hull stands
- * in for the mesh (metres).
- */
-#define HULL_TOLERANCE 1e-3
-
-/**
- * The largest spacing of the points on each hull face at which the hull's distance to its
- * mesh is measured (metres).
- */
-#define HULL_SAMPLE_SPACING 5e-4
-
-/**
  * The result of a graspmc C function: `GMC_STATUS_OK` (0) or the kind of failure; the
  * thread-local last-error message (`gmc_last_error_message`) says what exactly went wrong.
  *
