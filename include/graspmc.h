@@ -337,13 +337,19 @@ typedef struct gmc_evaluator_options {
    */
   uint32_t contacts_per_finger;
   /**
-   * Scan step of revolute fingers: largest motion of a shape point per step (metres).
+   * Reach of a revolute finger's closing steps: gaps up to this size are measured exactly,
+   * a farther shape advances by this much per step (metres, > 0).
    */
   double closing_step;
   /**
-   * Bisection tolerance of a revolute finger's impact (metres of motion).
+   * A revolute finger stops this close to what it hits (metres, > 0).
    */
   double closing_tolerance;
+  /**
+   * 1: query the link meshes themselves; 0: their convex hulls or decompositions (faster).
+   * Other values are refused. Added after the first layout: an older caller's struct gets 0.
+   */
+  uint32_t exact_link_meshes;
 } gmc_evaluator_options;
 
 /**
