@@ -1,5 +1,4 @@
-//! The real grippers of ../shared/data with their hand-checked specs (tests/data/specs), the
-//! YCB pitcher, and grasp poses drawn around demonstrations as the learner draws its
+//! The real grippers of ../shared/data with the specs inferred from their URDFs, the YCB pitcher, and grasp poses drawn around demonstrations as the learner draws its
 //! proposals. Shared by `benches/evaluate.rs`, `examples/fast_vs_exact.rs` and
 //! `tests/evaluate_fast_geometry.rs`.
 
@@ -7,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use graspmc::evaluate::{Demonstration, DemonstrationOptions};
-use graspmc::gripper::{GraspSpec, Gripper, UrdfOptions};
+use graspmc::gripper::{Gripper, UrdfOptions};
 use graspmc::object::{GraspObject, ObjectOptions};
 use graspmc::pose::{ChartVector, Pose};
 use rand::RngExt;
@@ -28,14 +27,10 @@ pub fn shared_data() -> Option<PathBuf> {
     data.is_dir().then_some(data)
 }
 
-/// The gripper `name` of ../shared/data with its spec; `None` without the data.
+/// The gripper `name` of ../shared/data with its inferred spec; `None` without the data.
 pub fn real_gripper(name: &str) -> Option<Arc<Gripper>> {
-    let data = shared_data()?;
-    let spec_file = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/data/specs/{name}.toml"));
-    let spec = GraspSpec::from_toml_file(&spec_file).expect("the spec loads");
-    let urdf = data.join(format!("grippers/{name}/{name}.urdf"));
-    let gripper =
-        Gripper::from_urdf_file(&urdf, Some(spec), &UrdfOptions::default()).expect("the gripper loads");
+    let urdf = shared_data()?.join(format!("grippers/{name}/{name}.urdf"));
+    let gripper = Gripper::from_urdf_file(&urdf, None, &UrdfOptions::default()).expect("the gripper loads");
     Some(Arc::new(gripper))
 }
 
@@ -70,15 +65,12 @@ pub fn approach_reach(gripper: &Gripper) -> f64 {
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// The demonstration search for `gripper`: along its approach axis, and for long fingers with
+/// The demonstration search for `gripper` (along its approach axis, the default): for long fingers with
 /// the gripper frame held back by the fingers' reach (the finger tips from 1 cm short of the
 /// surface point to 7 cm past it, in 9 steps; the default −2 to +1 cm suits a parallel jaw
 /// whose frame is between its fingertips, and puts a hand's palm into the object).
 pub fn demonstration_options(gripper: &Gripper, long_fingers: bool) -> DemonstrationOptions {
-    let mut options = DemonstrationOptions {
-        approach_axis: *gripper.approach_axis(),
-        ..DemonstrationOptions::default()
-    };
+    let mut options = DemonstrationOptions::default();
     if long_fingers {
         let reach = approach_reach(gripper);
         options.depth_range = (-reach - 0.01, -reach + 0.07);
