@@ -9,7 +9,6 @@ use std::sync::Arc;
 use graspmc::evaluate::{
     BuiltinEvaluator, BuiltinOptions, DemonstrationOptions, GraspEvaluator, GraspStatus, demonstrate,
 };
-use graspmc::geometry::TriangleMesh;
 use graspmc::gripper::{Gripper, GripperModel, UrdfOptions};
 use graspmc::object::{GraspObject, ObjectOptions};
 use graspmc::pose::Pose;
@@ -17,7 +16,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use mesh_support::shared_data;
+use mesh_support::{cube, shared_data};
 
 /// A parallel-jaw gripper of boxes: a palm 2 cm thick below, two fingers 2 × 1 × 5 cm whose
 /// inner faces sit at y = ±(joint value), 5 cm apart each side when open, closing to 0. The
@@ -33,31 +32,6 @@ fn box_gripper() -> Arc<Gripper> {
     )
     .unwrap();
     Arc::new(Gripper::new(model, None, "box_gripper.urdf").unwrap())
-}
-
-/// A cube of side `side` centred at the origin, mapped by `placement`.
-fn cube(side: f64, placement: &Pose) -> Arc<GraspObject> {
-    let h = side / 2.0;
-    let corners: Vec<f64> = (0..8)
-        .flat_map(|i| {
-            let corner = Vector3::new(
-                if i & 1 == 0 { -h } else { h },
-                if i & 2 == 0 { -h } else { h },
-                if i & 4 == 0 { -h } else { h },
-            );
-            let placed = placement.transform_point(&corner);
-            [placed.x, placed.y, placed.z]
-        })
-        .collect();
-    // Outward counter-clockwise faces of the corner numbering above.
-    let faces: [u32; 36] = [
-        0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3,
-        7, 5,
-    ];
-    let mesh = TriangleMesh::from_arrays(&corners, &faces).unwrap();
-    let object = GraspObject::from_mesh(mesh, &ObjectOptions::default()).unwrap();
-    assert!(object.warnings().is_empty(), "{:?}", object.warnings());
-    Arc::new(object)
 }
 
 fn evaluator(object: Arc<GraspObject>) -> BuiltinEvaluator {

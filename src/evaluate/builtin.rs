@@ -1,23 +1,28 @@
 //! The built-in evaluator: a URDF gripper closed onto a mesh object with parry, then the Grasp
-//! Wrench Space quality (DESIGN §6).
+//! Wrench Space quality.
 //!
-//! For a grasp pose: the opened gripper is placed at the pose; any of its shapes intersecting
-//! the object or inside it is a [`GraspStatus::Collision`]. Each finger then closes on its own
-//! to its exact time of impact (the object stays put, as in GraspIt!'s autoGrasp and Dex-Net's
-//! jaws). A finger that closes fully without touching, or fewer than two contacts in all,
-//! gives [`GraspStatus::NoContact`]. The contacts of each finger (parry contact manifolds
-//! within the contact prediction; a finger face resting on an edge or vertex of the mesh
-//! pushes along the face's own normal, since the mesh has none there) are reduced to a few
-//! representative points and go to
-//! [`quality::evaluate`](crate::quality::evaluate) with the object's centre of mass as torque
-//! reference and its ρ as torque scale; ε = 0 gives [`GraspStatus::NoForceClosure`].
+//! For a grasp pose: the opened gripper is placed at the pose; any of its shapes touching or
+//! intersecting the object or inside it is a [`GraspStatus::Collision`]. Each finger then
+//! closes on its own to its exact time of impact (the object stays put, as in GraspIt!'s
+//! autoGrasp and Dex-Net's jaws). A finger that closes fully without touching, or fewer than two
+//! contacts in all, gives [`GraspStatus::NoContact`].
+//!
+//! The contacts are the points of parry contact manifolds within the contact prediction, each
+//! with the normal of the feature that touches (the object's face normal where an object face
+//! touches, the finger face's own where it rests on an object edge or vertex; see the
+//! `contacts` module). Each finger's are reduced to a few representative points. The palm (the
+//! links no finger moves) adds its contacts as one more such group when it lies within the
+//! contact prediction of the object after the fingers closed: a power grasp holds the object
+//! against the palm. It only adds to the fingers' contacts: every finger must still touch. All
+//! go to [`quality::evaluate`](crate::quality::evaluate) with the object's centre of mass as
+//! torque reference and its ρ as torque scale; ε = 0 gives [`GraspStatus::NoForceClosure`].
 
 use std::sync::Arc;
 
 use super::closing::{
     ClosingResolution, MovingShape, inside_object, linear_time_of_impact, scanned_time_of_impact,
 };
-use super::contacts::{representative_contacts, touching_points};
+use super::contacts::{SurfaceNormals, TouchingPoint, representative_contacts, touching_points};
 use super::{EvaluateError, GraspEvaluation, GraspEvaluator, GraspStatus};
 use crate::geometry::{to_parry_pose, to_parry_vector};
 use crate::gripper::{CollisionShape, Gripper};
@@ -61,6 +66,7 @@ impl Default for BuiltinOptions {
 pub struct BuiltinEvaluator {
     gripper: Arc<Gripper>,
     object: Arc<GraspObject>,
+    surface: Arc<SurfaceNormals>,
     options: BuiltinOptions,
 }
 
@@ -109,6 +115,7 @@ impl BuiltinEvaluator {
         }
         Ok(BuiltinEvaluator {
             gripper,
+            surface: Arc::new(SurfaceNormals::new(&object)),
             object,
             options,
         })
@@ -181,6 +188,22 @@ impl BuiltinEvaluator {
             }
         }
         Ok(false)
+    }
+
+    /// The contacts of every shape of `links` (at `link_poses`, gripper frame) with the object.
+    fn touching(&self, grasp: &Pose, links: &[usize], link_poses: &[Pose]) -> Result<Vec<TouchingPoint>, EvaluateError> {
+        let mut patch = Vec::new();
+        for (collision, pose) in self.placed_shapes(grasp, links, link_poses) {
+            touching_points(
+                collision.shape.as_ref(),
+                &pose,
+                &self.object,
+                &self.surface,
+                self.options.contact_prediction,
+                &mut patch,
+            )?;
+        }
+        Ok(patch)
     }
 }
 
@@ -264,21 +287,15 @@ impl GraspEvaluator for BuiltinEvaluator {
         let final_poses = self.gripper.link_poses_in_frame(&joint_values);
         let mut contacts = Vec::new();
         for finger in fingers {
-            let mut patch = Vec::new();
-            for (collision, pose) in self.placed_shapes(grasp, &finger.links, &final_poses) {
-                touching_points(
-                    collision.shape.as_ref(),
-                    &pose,
-                    &self.object,
-                    self.options.contact_prediction,
-                    &mut patch,
-                )?;
-            }
+            let patch = self.touching(grasp, &finger.links, &final_poses)?;
             if patch.is_empty() {
                 return Ok(GraspEvaluation::rejected(GraspStatus::NoContact, joint_values));
             }
             contacts.extend(representative_contacts(&patch, self.options.contacts_per_finger));
         }
+        // The palm (every link no finger moves) as one more patch, when it touches.
+        let palm = self.touching(grasp, self.gripper.palm_links(), &final_poses)?;
+        contacts.extend(representative_contacts(&palm, self.options.contacts_per_finger));
         if contacts.len() < 2 {
             return Ok(GraspEvaluation::rejected(GraspStatus::NoContact, joint_values));
         }

@@ -1,17 +1,61 @@
-//! Contacts between a closed finger and the object: parry contact manifolds, reduced to a few
-//! representative points per finger before the wrench-space hull.
+//! Contacts between a closed finger (or the palm) and the object: parry contact manifolds, each
+//! point given the normal of the feature that touches, then reduced to a few representative
+//! points per finger before the wrench-space hull.
+//!
+//! # What a contact is
+//!
+//! A point of a parry contact manifold between one of the gripper's shapes (or one part of it:
+//! a triangle of a mesh link, a convex piece of a compound) and one triangle of the object
+//! mesh, no farther apart than the contact prediction. Its point is the one on the object's
+//! surface, its normal the unit direction in which the finger pushes, into the object.
+//!
+//! # Normals
+//!
+//! The normal comes from the features in touch, not from the order in which parry visits them:
+//!
+//! - **An object face** (a finger vertex, edge or face on the inside of an object triangle):
+//!   that triangle's inward normal.
+//! - **An object edge or vertex under a flat finger face** (a face of a mesh finger's triangle,
+//!   of a box, a convex piece, a cylinder's cap; the face parry clipped, the point in it or on
+//!   its border): the normal of that face of the very triangle or piece in the manifold. A flat
+//!   pad resting on a faceted surface's edge or vertex pushes along its own normal, which the
+//!   object has none of there. A face that rests on the edge or vertex is a supporting plane of
+//!   the object, its normal within the object's normal cone there (the directions between the
+//!   inward normals of the triangles meeting at the edge or vertex), but where the object passes
+//!   beyond the face's border at the contact it may tilt beyond; one tilted by more than 20°
+//!   (`FACE_TILT_BEYOND_SURFACE`) hovers over the edge or vertex within the contact prediction
+//!   rather than resting on it, and its normal is turned towards the cone until it is 20° out.
+//! - **A curved finger surface on an object edge or vertex** (a ball, a capsule, a cylinder's
+//!   side): the object's pseudo-normal there, the normalised mean of the inward normals of the
+//!   triangles meeting at the edge or vertex. It lies in the object's normal cone and depends on
+//!   the object's feature only; parry's separating direction is undefined where the two touch
+//!   (closing stops at first touch).
+//!
+//! A point within 1 nm (`ON_FEATURE`) of an object triangle's border is on that border's edge
+//! or vertex, not on the face: a finger's edge or vertex first touches the object's edge or
+//! vertex, and the point parry projects onto the face lands on its border, inside or outside by
+//! rounding; the normal must not flip with it.
+//!
+//! Where the object mesh is not watertight its triangles may be oriented either way; each
+//! triangle normal is then turned to the finger's side. A point reported by several manifolds
+//! (neighbouring triangles report a shared vertex each, an edge crossing may end on it) is one
+//! contact, with the mean normal of its most telling reports (an object face before a finger
+//! face in the object's normal cone, before one tilted out of it, before the pseudo-normal),
+//! whatever the order parry visited them in.
+//!
+//! # Reduction
 //!
 //! Against a triangle mesh parry returns one manifold per triangle in range, hundreds of points
-//! for a pad on a face (CRATES.md §3). Each finger's patch is reduced to its extreme points: the
-//! points farthest along `k` directions spread evenly in the patch's tangent plane, half a step
-//! off its principal axis. They span the patch, so the torques they can resist are kept.
+//! for a pad on a face. Each finger's patch is reduced to its extreme points: the points
+//! farthest along `k` directions spread evenly in the patch's tangent plane, half a step off
+//! its principal axis. They span the patch, so the torques they can resist are kept.
 
-use nalgebra::{Matrix2, Vector2, Vector3};
-use parry3d_f64::math::Vector;
+use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
+use parry3d_f64::math::{Pose as ParryPose, Vector};
 use parry3d_f64::query::{
     ContactManifold, DefaultQueryDispatcher, PersistentQueryDispatcher, TrackedContact,
 };
-use parry3d_f64::shape::{FeatureId, Shape};
+use parry3d_f64::shape::{PolygonalFeature, Shape};
 
 use super::EvaluateError;
 use crate::geometry::{from_parry_vector, to_parry_pose};
@@ -19,18 +63,268 @@ use crate::object::GraspObject;
 use crate::pose::Pose;
 use crate::quality::Contact;
 
+/// The object's surface as the contact normals need it: the unit outward normal of every
+/// triangle and the triangles around every vertex. Built once per evaluator.
+#[derive(Debug)]
+pub(crate) struct SurfaceNormals {
+    /// Unit normal of each triangle (right-handed in its vertex order); `None` if degenerate.
+    normals: Vec<Option<Vector3<f64>>>,
+    /// The vertex indices of each triangle.
+    triangles: Vec<[u32; 3]>,
+    /// `vertex_triangles[vertex_start[v]..vertex_start[v + 1]]` are the triangles around `v`.
+    vertex_start: Vec<usize>,
+    vertex_triangles: Vec<u32>,
+    /// Whether every normal points out of the solid (a watertight, outward-oriented mesh).
+    outward: bool,
+}
+
+impl SurfaceNormals {
+    /// The normals and vertex neighbourhoods of `object`'s mesh (the triangles of its parry
+    /// mesh, index for index).
+    pub(crate) fn new(object: &GraspObject) -> SurfaceNormals {
+        let mesh = object.mesh();
+        let triangles = mesh.triangles().to_vec();
+        let normals = (0..triangles.len())
+            .map(|t| {
+                let [a, b, c] = mesh.triangle_corners(t);
+                (b - a).cross(&(c - a)).try_normalize(0.0)
+            })
+            .collect();
+        let mut vertex_start = vec![0usize; mesh.vertices().len() + 1];
+        for triangle in &triangles {
+            for &v in triangle {
+                vertex_start[v as usize + 1] += 1;
+            }
+        }
+        for v in 0..mesh.vertices().len() {
+            vertex_start[v + 1] += vertex_start[v];
+        }
+        let mut filled = vertex_start.clone();
+        let mut vertex_triangles = vec![0u32; vertex_start[mesh.vertices().len()]];
+        for (t, triangle) in triangles.iter().enumerate() {
+            for &v in triangle {
+                vertex_triangles[filled[v as usize]] = t as u32;
+                filled[v as usize] += 1;
+            }
+        }
+        SurfaceNormals {
+            normals,
+            triangles,
+            vertex_start,
+            vertex_triangles,
+            outward: object.topology().is_watertight(),
+        }
+    }
+
+    /// The triangles around vertex `vertex`.
+    fn around(&self, vertex: u32) -> &[u32] {
+        &self.vertex_triangles[self.vertex_start[vertex as usize]..self.vertex_start[vertex as usize + 1]]
+    }
+
+    /// The inward normal of triangle `triangle`, or, when the mesh may be oriented either way,
+    /// the normal on the side of `towards`.
+    fn inward(&self, triangle: u32, towards: &Vector3<f64>) -> Option<Vector3<f64>> {
+        let outward = self.normals.get(triangle as usize).copied().flatten()?;
+        Some(if self.outward || outward.dot(towards) <= 0.0 {
+            -outward
+        } else {
+            outward
+        })
+    }
+
+    /// The inward normals of the triangles meeting at `feature` of triangle `triangle`: the
+    /// triangle's own for its face, the triangles on the edge for an edge, those around the
+    /// vertex for a vertex.
+    fn cone(&self, triangle: u32, feature: ObjectFeature, towards: &Vector3<f64>) -> Vec<Vector3<f64>> {
+        let Some(corners) = self.triangles.get(triangle as usize) else {
+            return Vec::new();
+        };
+        let meeting: Vec<u32> = match feature {
+            ObjectFeature::Face => vec![triangle],
+            ObjectFeature::Vertex(i) => self.around(corners[i]).to_vec(),
+            ObjectFeature::Edge(i) => {
+                let (a, b) = (corners[i], corners[(i + 1) % 3]);
+                self.around(a)
+                    .iter()
+                    .copied()
+                    .filter(|t| self.triangles[*t as usize].contains(&b))
+                    .collect()
+            }
+        };
+        meeting
+            .into_iter()
+            .filter_map(|t| self.inward(t, towards))
+            .collect()
+    }
+}
+
+/// Which feature of an object triangle a contact point is on: its face, edge `i` (from its
+/// vertex `i` to vertex `i + 1`), or vertex `i`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum ObjectFeature {
+    Face,
+    Edge(usize),
+    Vertex(usize),
+}
+
+/// Points of an object triangle closer than this (metres) to one of its vertices or edges are
+/// on that vertex or edge: a finger first touches an object edge or vertex with an edge or
+/// vertex of its own, and the point parry projects from one onto the other's face falls on the
+/// face's border, inside or outside by rounding. Points of a finger part this close to the plane
+/// of its face are on the face.
+const ON_FEATURE: f64 = 1e-9;
+
+/// The feature of object triangle `triangle` that contact point `point` (object frame) is on:
+/// a vertex when within [`ON_FEATURE`] of one, else an edge when within it of one, else the
+/// face. Found from where the point lies rather than from parry's feature ids, which name the
+/// face or the edge whose clipping made the point even where it lands on a vertex.
+fn object_feature(object: &GraspObject, triangle: u32, point: &Vector3<f64>) -> ObjectFeature {
+    let corners = object.mesh().triangle_corners(triangle as usize);
+    if let Some(i) = (0..3).find(|&i| (point - corners[i]).norm() <= ON_FEATURE) {
+        return ObjectFeature::Vertex(i);
+    }
+    let off_edge = |i: usize| {
+        let (a, b) = (corners[i], corners[(i + 1) % 3]);
+        let along = b - a;
+        let t = ((point - a).dot(&along) / along.norm_squared()).clamp(0.0, 1.0);
+        (point - (a + along * t)).norm()
+    };
+    (0..3)
+        .find(|&i| off_edge(i) <= ON_FEATURE)
+        .map_or(ObjectFeature::Face, ObjectFeature::Edge)
+}
+
+/// The object's pseudo-normal at a feature: the normalised mean of the inward normals `cone`
+/// of the triangles meeting there; `fallback` when there are none.
+fn pseudo_normal(cone: &[Vector3<f64>], fallback: &Vector3<f64>) -> Vector3<f64> {
+    cone.iter()
+        .sum::<Vector3<f64>>()
+        .try_normalize(1e-12)
+        .unwrap_or(*fallback)
+}
+
+/// The unit direction within the cone spanned by `generators` (unit vectors) nearest in angle
+/// to the unit vector `direction`: `direction` itself when it lies in the cone.
+fn nearest_in_cone(direction: &Vector3<f64>, generators: &[Vector3<f64>]) -> Vector3<f64> {
+    let Some(first) = generators.first() else {
+        return *direction;
+    };
+    // Inside the cone: inside the cone of some three generators (or two, or one).
+    for (i, a) in generators.iter().enumerate() {
+        for (j, b) in generators.iter().enumerate().skip(i + 1) {
+            for c in generators.iter().skip(j + 1) {
+                let basis = Matrix3::from_columns(&[*a, *b, *c]);
+                if basis.determinant().abs() < 1e-9 {
+                    continue;
+                }
+                if let Some(weights) = basis.lu().solve(direction)
+                    && weights.iter().all(|w| *w >= 0.0)
+                {
+                    return *direction;
+                }
+            }
+        }
+    }
+    // Outside: the nearest direction is on a side of the cone (spanned by two generators)
+    // or on one of its edges (a generator).
+    let mut best = *first;
+    let mut best_cos = direction.dot(first);
+    let mut consider = |candidate: Vector3<f64>| {
+        let cos = direction.dot(&candidate);
+        if cos > best_cos {
+            best = candidate;
+            best_cos = cos;
+        }
+    };
+    for (i, a) in generators.iter().enumerate() {
+        consider(*a);
+        for b in generators.iter().skip(i + 1) {
+            let cos_ab = a.dot(b);
+            let det = 1.0 - cos_ab * cos_ab;
+            if det < 1e-12 {
+                continue;
+            }
+            let (da, db) = (direction.dot(a), direction.dot(b));
+            let (wa, wb) = ((da - cos_ab * db) / det, (db - cos_ab * da) / det);
+            if wa >= 0.0
+                && wb >= 0.0
+                && let Some(side) = (a * wa + b * wb).try_normalize(1e-12)
+            {
+                consider(side);
+            }
+        }
+    }
+    best
+}
+
+/// How far (radians) a finger face's normal may lie outside the object's normal cone at the
+/// edge or vertex it rests on: 20°. A face resting on an edge or vertex is a supporting plane
+/// of the object there, its normal in the cone, except where the object passes beyond the
+/// face's border at the contact; a face tilted farther against the surface hovers over that
+/// edge or vertex within the contact prediction but does not rest on it (the gap closes
+/// elsewhere first), and its normal is turned towards the cone until it is this far out.
+pub(crate) const FACE_TILT_BEYOND_SURFACE: f64 = 20.0 * std::f64::consts::PI / 180.0;
+
+/// `direction` (unit) if it lies within `angle` of the cone spanned by `generators`, else the
+/// direction `angle` away from the cone's nearest direction towards it (continuous in
+/// `direction`); and whether `direction` lies in the cone.
+fn within_angle_of_cone(direction: &Vector3<f64>, generators: &[Vector3<f64>], angle: f64) -> (Vector3<f64>, bool) {
+    let nearest = nearest_in_cone(direction, generators);
+    let off = nearest.angle(direction);
+    if off <= angle {
+        return (*direction, off <= IN_CONE);
+    }
+    match (direction - nearest * direction.dot(&nearest)).try_normalize(1e-12) {
+        Some(towards) => (nearest * angle.cos() + towards * angle.sin(), false),
+        None => (nearest, false),
+    }
+}
+
+/// A direction this close (radians) to a cone is in it: the rounding of the triangle normals.
+const IN_CONE: f64 = 1e-9;
+
+/// The outward unit normal (in the part's frame) of the flat face of finger part `part` that
+/// manifold point `point` lies on, when it lies on one: the part's support polygon along the
+/// manifold normal `normal` (the face parry clipped), if the point is in its plane. `None` on
+/// a curved part (a ball, a capsule, a cylinder's side).
+fn finger_face_normal(part: &dyn Shape, point: &TrackedContact<()>, normal: Vector) -> Option<Vector> {
+    let (map, _) = part.as_polygonal_feature_map()?;
+    let mut face = PolygonalFeature::default();
+    map.local_support_feature_toward(normal, point.local_p1, &mut face);
+    if !face.fid.is_face() || face.num_vertices < 3 {
+        return None;
+    }
+    let corners = &face.vertices[..face.num_vertices];
+    let face_normal = (corners[2] - corners[1]).cross(corners[0] - corners[1]).try_normalize()?;
+    if (point.local_p1 - corners[0]).dot(face_normal).abs() > ON_FEATURE {
+        return None;
+    }
+    Some(if face_normal.dot(normal) < 0.0 { -face_normal } else { face_normal })
+}
+
+/// Calls `visit` with finger part `index` of `shape` and its pose in the shape's frame (`None`:
+/// the identity): a part of a composite shape, else the shape itself.
+fn with_part(shape: &dyn Shape, index: u32, visit: &mut dyn FnMut(&dyn Shape, Option<&ParryPose>)) {
+    match shape.as_composite_shape() {
+        Some(composite) => composite.map_part_at(index, &mut |pose, part, _| visit(part, pose)),
+        None => visit(shape, None),
+    }
+}
+
 /// The contact points (object frame) and inward normals between a shape at `pose` and the
-/// object, within `prediction` metres.
+/// object, within `prediction` metres (see the module documentation).
 pub(crate) fn touching_points(
     shape: &dyn Shape,
     pose: &Pose,
     object: &GraspObject,
+    surface: &SurfaceNormals,
     prediction: f64,
-    out: &mut Vec<Contact>,
+    out: &mut Vec<TouchingPoint>,
 ) -> Result<(), EvaluateError> {
     let mut manifolds: Vec<ContactManifold<(), ()>> = Vec::new();
     let shape_pose = to_parry_pose(pose);
     // The object sits at the identity, so the object's pose in the shape frame is the inverse.
+    // A fresh workspace each time: no manifold of another pose is updated instead of computed.
     DefaultQueryDispatcher
         .contact_manifolds(
             &shape_pose.inverse(),
@@ -42,63 +336,118 @@ pub(crate) fn touching_points(
         )
         .map_err(|unsupported| EvaluateError::Geometry(format!("{unsupported:?}")))?;
     for manifold in &manifolds {
-        // local_n1 is the shape's outward normal: the direction the finger pushes.
+        // local_n1 is the finger part's outward normal in the part's frame: where it pushes.
         let Some(manifold_normal) = manifold.local_n1.try_normalize() else {
             continue;
         };
-        for point in manifold.points.iter().filter(|point| point.dist <= prediction) {
-            let subshape = manifold.subshape_poses.as_ref().and_then(|poses| poses.pos2);
-            let local = subshape.map_or(point.local_p2, |p| p.transform_point(point.local_p2));
-            let normal = finger_face_normal(shape, point).unwrap_or(manifold_normal);
-            out.push(Contact::new(
-                from_parry_vector(local),
-                from_parry_vector(shape_pose.rotation * normal),
-            ));
+        let touching: Vec<&TrackedContact<()>> =
+            manifold.points.iter().filter(|point| point.dist <= prediction).collect();
+        if touching.is_empty() {
+            continue;
         }
+        with_part(shape, manifold.subshape1, &mut |part, part_pose| {
+            let to_object = part_pose.map_or(shape_pose, |p| shape_pose * *p);
+            for point in &touching {
+                let on_object = manifold
+                    .subshape_pos2()
+                    .map_or(point.local_p2, |p| p.transform_point(point.local_p2));
+                let on_object = from_parry_vector(on_object);
+                let to_object_frame = |normal: Vector| from_parry_vector(to_object.rotation * normal);
+                let along_manifold = to_object_frame(manifold_normal);
+                let feature = object_feature(object, manifold.subshape2, &on_object);
+                let (normal, source) = match (feature, finger_face_normal(part, point, manifold_normal)) {
+                    (ObjectFeature::Face, _) => (
+                        surface
+                            .inward(manifold.subshape2, &along_manifold)
+                            .unwrap_or(along_manifold),
+                        NormalSource::ObjectFace,
+                    ),
+                    (_, Some(finger_face)) => {
+                        let finger_face = to_object_frame(finger_face);
+                        let cone = surface.cone(manifold.subshape2, feature, &finger_face);
+                        match within_angle_of_cone(&finger_face, &cone, FACE_TILT_BEYOND_SURFACE) {
+                            (normal, true) => (normal, NormalSource::FingerFace),
+                            (normal, false) => (normal, NormalSource::TiltedFingerFace),
+                        }
+                    }
+                    _ => (
+                        pseudo_normal(
+                            &surface.cone(manifold.subshape2, feature, &along_manifold),
+                            &along_manifold,
+                        ),
+                        NormalSource::ObjectFeature,
+                    ),
+                };
+                out.push(TouchingPoint {
+                    contact: Contact::new(on_object, normal),
+                    source,
+                });
+            }
+        });
     }
     Ok(())
-}
-
-/// The finger's own outward normal (shape frame) at a contact where a face of the finger
-/// touches an edge or a vertex of the mesh, if the shape can tell it.
-///
-/// A mesh has no normal on its edges and vertices: a flat pad resting on a convex edge (a
-/// faceted cylinder's side, a box's rim) pushes along the pad's normal, whereas each triangle
-/// meeting there reports its own face normal (up to one per triangle for a single pad point).
-/// Where the mesh touches with a face, that face's normal (the manifold's) stands.
-fn finger_face_normal(shape: &dyn Shape, point: &TrackedContact<()>) -> Option<Vector> {
-    if !point.fid1.is_face() || point.fid2.is_face() {
-        return None;
-    }
-    // The manifold's feature ids follow the clipping's numbering, not the shape's own: ask the
-    // shape which of its faces the point is on.
-    let (_, feature) = shape.project_local_point_and_get_feature(point.local_p1);
-    if !matches!(feature, FeatureId::Face(_)) {
-        return None;
-    }
-    shape
-        .feature_normal_at_point(0, feature, point.local_p1)
-        .and_then(|normal| normal.try_normalize())
 }
 
 /// Points closer than this (metres) are one contact: neighbouring triangles of a mesh report
 /// the same touching point in their own manifolds.
 const SAME_POINT: f64 = 1e-7;
 
-/// The contacts of `contacts` at distinct points (the first of each cluster of
-/// [`SAME_POINT`]-sized grid cells).
-fn distinct_points(contacts: &[Contact]) -> Vec<Contact> {
-    let mut seen = std::collections::HashSet::new();
-    contacts
-        .iter()
-        .filter(|contact| seen.insert((contact.point / SAME_POINT).map(|v| v.round() as i64)))
-        .copied()
+/// What a touching point's normal was taken from, most telling first: where several manifolds
+/// report one point, the normals of the most telling kind stand.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) enum NormalSource {
+    /// The object's face touches.
+    ObjectFace,
+    /// A flat finger face on an object edge or vertex, its normal in the object's normal cone
+    /// there (a supporting plane of the object).
+    FingerFace,
+    /// A flat finger face on an object edge or vertex, its normal outside the object's normal
+    /// cone (a face that the object passes beyond, or one that only reaches the point with its
+    /// border: the side of a box whose pad lies on the object).
+    TiltedFingerFace,
+    /// A curved finger on an object edge or vertex: the object's pseudo-normal.
+    ObjectFeature,
+}
+
+/// A point of a contact manifold with its normal and where the normal came from.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct TouchingPoint {
+    /// The point (object frame) and the inward normal.
+    pub contact: Contact,
+    /// What the normal was taken from.
+    pub source: NormalSource,
+}
+
+/// The contacts of `points` at distinct points ([`SAME_POINT`]-sized grid cells), in the order
+/// each point was first reported. Where several report one point, its normal is the mean of
+/// those of the most telling [`NormalSource`] among them, whatever the order they came in.
+fn distinct_points(points: &[TouchingPoint]) -> Vec<Contact> {
+    let mut cells = std::collections::HashMap::new();
+    let mut merged: Vec<(Vector3<f64>, Vector3<f64>, NormalSource)> = Vec::new();
+    for point in points {
+        let cell = (point.contact.point / SAME_POINT).map(|v| v.round() as i64);
+        let slot = *cells.entry(cell).or_insert(merged.len());
+        match merged.get_mut(slot) {
+            None => merged.push((point.contact.point, point.contact.normal, point.source)),
+            Some((_, normal, source)) if point.source < *source => {
+                (*normal, *source) = (point.contact.normal, point.source);
+            }
+            Some((_, normal, source)) if point.source == *source => *normal += point.contact.normal,
+            Some(_) => {}
+        }
+    }
+    merged
+        .into_iter()
+        .map(|(point, normal, _)| {
+            let normal = normal.try_normalize(1e-12).unwrap_or(normal);
+            Contact::new(point, normal)
+        })
         .collect()
 }
 
 /// At most `count` contacts at distinct points that span the patch `contacts` (see the module
 /// documentation); all its distinct points when there are no more than `count`.
-pub(crate) fn representative_contacts(contacts: &[Contact], count: usize) -> Vec<Contact> {
+pub(crate) fn representative_contacts(contacts: &[TouchingPoint], count: usize) -> Vec<Contact> {
     let contacts = distinct_points(contacts);
     if contacts.len() <= count {
         return contacts;
