@@ -18,13 +18,16 @@ use nalgebra::{UnitQuaternion, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use contact_support::{mesh_finger_gripper, poses_near_surface, random_unit, real_gripper, surface_agreement};
+use contact_support::{
+    mesh_finger_gripper, poses_near_surface, random_unit, real_gripper, surface_agreement,
+};
 use mesh_support::{ScratchDir, cube, shared_data};
 
 /// The mesh-finger gripper at the identity on `object`.
 fn grasp_with_mesh_fingers(test: &str, object: Arc<GraspObject>) -> (BuiltinEvaluator, GraspEvaluation) {
     let scratch = ScratchDir::new(test);
-    let evaluator = BuiltinEvaluator::new(mesh_finger_gripper(&scratch), object, BuiltinOptions::default()).unwrap();
+    let evaluator =
+        BuiltinEvaluator::new(mesh_finger_gripper(&scratch), object, BuiltinOptions::default()).unwrap();
     let result = evaluator.evaluate(&Pose::identity()).unwrap();
     (evaluator, result)
 }
@@ -53,7 +56,10 @@ fn assert_pads_push_towards_the_middle(result: &GraspEvaluation, object: &GraspO
         assert!(touching.iter().any(|c| c.point.y * side > 0.0), "{result:?}");
     }
     for contact in near {
-        assert!(surface_agreement(object, contact).unwrap().agrees(), "{contact:?}");
+        assert!(
+            surface_agreement(object, contact).unwrap().agrees(),
+            "{contact:?}"
+        );
     }
 }
 
@@ -96,11 +102,16 @@ fn mesh_finger_pads_on_cube_vertices_push_along_their_own_normal() {
 #[test]
 fn the_palm_touching_after_closing_adds_its_contacts() {
     // The cube's bottom 0.2 mm above the palm's top (z = -3.5 cm), within the contact prediction.
-    let resting = cube(0.04, &Pose::from_translation(Vector3::new(0.0, 0.0, -0.035 + 0.0002 + 0.02)));
+    let resting = cube(
+        0.04,
+        &Pose::from_translation(Vector3::new(0.0, 0.0, -0.035 + 0.0002 + 0.02)),
+    );
     let (evaluator, result) = grasp_with_mesh_fingers("palm", resting);
     assert_eq!(result.status, GraspStatus::Valid, "{result:?}");
-    let (palm, fingers): (Vec<Contact>, Vec<Contact>) =
-        result.contacts.iter().partition(|c| (c.point.z + 0.0348).abs() < 1e-9);
+    let (palm, fingers): (Vec<Contact>, Vec<Contact>) = result
+        .contacts
+        .iter()
+        .partition(|c| (c.point.z + 0.0348).abs() < 1e-9);
     assert!(!palm.is_empty(), "{result:?}");
     for contact in &palm {
         assert!((contact.normal - Vector3::z()).norm() < 1e-9, "{contact:?}");
@@ -115,7 +126,10 @@ fn the_palm_touching_after_closing_adds_its_contacts() {
     );
     // Beside the fingers (x from 1.1 cm on, the fingers end at 1 cm), over the palm: the
     // fingers close on nothing, and the palm alone makes no grasp.
-    let beside = cube(0.04, &Pose::from_translation(Vector3::new(0.031, 0.0, -0.035 + 0.0002 + 0.02)));
+    let beside = cube(
+        0.04,
+        &Pose::from_translation(Vector3::new(0.031, 0.0, -0.035 + 0.0002 + 0.02)),
+    );
     let (_, result) = grasp_with_mesh_fingers("palm-alone", beside);
     assert_eq!(result.status, GraspStatus::NoContact, "{result:?}");
 }
@@ -149,8 +163,15 @@ struct Survey {
 /// Evaluates `count` poses near `object`'s surface (seeded by `seed`) with `gripper`, checks
 /// every contact normal against the surface and every valid grasp's ε against the same grasp
 /// moved by 1e-12 m along a seeded direction.
-fn survey(gripper: Arc<Gripper>, object: Arc<GraspObject>, depth: (f64, f64), count: usize, seed: u64) -> Survey {
-    let evaluator = BuiltinEvaluator::new(gripper.clone(), object.clone(), BuiltinOptions::default()).unwrap();
+fn survey(
+    gripper: Arc<Gripper>,
+    object: Arc<GraspObject>,
+    depth: (f64, f64),
+    count: usize,
+    seed: u64,
+) -> Survey {
+    let evaluator =
+        BuiltinEvaluator::new(gripper.clone(), object.clone(), BuiltinOptions::default()).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let poses = poses_near_surface(&object, &gripper, depth, count, &mut rng);
     let mut survey = Survey {
@@ -240,10 +261,18 @@ fn pr2_and_robotiq_contacts_agree_with_the_surface_and_hold_still() {
 fn barrett_and_schunk_contacts_agree_with_the_surface_and_hold_still() {
     let Some(data) = shared_data() else { return };
     let ycb = pitcher(&data);
-    let bundled = Arc::new(GraspObject::from_mesh(graspmc::assets::pitcher(), &ObjectOptions::default()).unwrap());
+    let bundled =
+        Arc::new(GraspObject::from_mesh(graspmc::assets::pitcher(), &ObjectOptions::default()).unwrap());
     let barrett = real_gripper(&data, "barrett_bh282");
-    for (name, object) in [("barrett × YCB pitcher", &ycb), ("barrett × bundled pitcher", &bundled)] {
-        assert_sound(name, &survey(barrett.clone(), object.clone(), (-0.15, -0.05), 150, 12), 5);
+    for (name, object) in [
+        ("barrett × YCB pitcher", &ycb),
+        ("barrett × bundled pitcher", &bundled),
+    ] {
+        assert_sound(
+            name,
+            &survey(barrett.clone(), object.clone(), (-0.15, -0.05), 150, 12),
+            5,
+        );
     }
     let schunk = real_gripper(&data, "schunk_sdh");
     let survey = survey(schunk, ycb, (-0.14, -0.08), 400, 13);

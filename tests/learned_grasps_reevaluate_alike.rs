@@ -30,7 +30,10 @@ struct Recording {
 impl GraspEvaluator for Recording {
     fn evaluate(&self, grasp: &Pose) -> Result<GraspEvaluation, EvaluateError> {
         let evaluation = self.evaluator.evaluate(grasp)?;
-        self.evaluations.lock().unwrap().push((*grasp, evaluation.clone()));
+        self.evaluations
+            .lock()
+            .unwrap()
+            .push((*grasp, evaluation.clone()));
         Ok(evaluation)
     }
 }
@@ -39,8 +42,10 @@ impl GraspEvaluator for Recording {
 fn learned_grasps_reevaluate_to_exactly_what_the_learner_saw() {
     let scratch = ScratchDir::new("learned-grasps");
     let gripper = mesh_finger_gripper(&scratch);
-    let object = Arc::new(GraspObject::from_mesh(graspmc::assets::pitcher(), &ObjectOptions::default()).unwrap());
-    let evaluator = || BuiltinEvaluator::new(gripper.clone(), object.clone(), BuiltinOptions::default()).unwrap();
+    let object =
+        Arc::new(GraspObject::from_mesh(graspmc::assets::pitcher(), &ObjectOptions::default()).unwrap());
+    let evaluator =
+        || BuiltinEvaluator::new(gripper.clone(), object.clone(), BuiltinOptions::default()).unwrap();
     let demonstrations = demonstrate(
         &evaluator(),
         &object,
@@ -93,7 +98,13 @@ fn learned_grasps_reevaluate_to_exactly_what_the_learner_saw() {
             evaluation
                 .contacts
                 .iter()
-                .flat_map(|c| c.point.iter().chain(c.normal.iter()).map(|v| v.to_bits()).collect::<Vec<_>>())
+                .flat_map(|c| {
+                    c.point
+                        .iter()
+                        .chain(c.normal.iter())
+                        .map(|v| v.to_bits())
+                        .collect::<Vec<_>>()
+                })
                 .collect()
         };
         assert_eq!(bits(&again), bits(seen), "{grasp:?}");

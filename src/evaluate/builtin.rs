@@ -191,7 +191,12 @@ impl BuiltinEvaluator {
     }
 
     /// The contacts of every shape of `links` (at `link_poses`, gripper frame) with the object.
-    fn touching(&self, grasp: &Pose, links: &[usize], link_poses: &[Pose]) -> Result<Vec<TouchingPoint>, EvaluateError> {
+    fn touching(
+        &self,
+        grasp: &Pose,
+        links: &[usize],
+        link_poses: &[Pose],
+    ) -> Result<Vec<TouchingPoint>, EvaluateError> {
         let mut patch = Vec::new();
         for (collision, pose) in self.placed_shapes(grasp, links, link_poses) {
             touching_points(

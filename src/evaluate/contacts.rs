@@ -25,8 +25,10 @@
 //!   beyond the face's border at the contact it may tilt beyond; one tilted by more than 20°
 //!   (`FACE_TILT_BEYOND_SURFACE`) hovers over the edge or vertex within the contact prediction
 //!   rather than resting on it, and its normal is turned towards the cone until it is 20° out.
+//!   A point on the face's border out of the cone is an edge of the finger across the object's
+//!   edge (a pad's edge over the diagonal of a flat face), and takes the pseudo-normal below.
 //! - **A curved finger surface on an object edge or vertex** (a ball, a capsule, a cylinder's
-//!   side): the object's pseudo-normal there, the normalised mean of the inward normals of the
+//!   side), **a finger edge across one**: the object's pseudo-normal there, the normalised mean of the inward normals of the
 //!   triangles meeting at the edge or vertex. It lies in the object's normal cone and depends on
 //!   the object's feature only; parry's separating direction is undefined where the two touch
 //!   (closing stops at first touch).
@@ -268,7 +270,11 @@ pub(crate) const FACE_TILT_BEYOND_SURFACE: f64 = 20.0 * std::f64::consts::PI / 1
 /// `direction` (unit) if it lies within `angle` of the cone spanned by `generators`, else the
 /// direction `angle` away from the cone's nearest direction towards it (continuous in
 /// `direction`); and whether `direction` lies in the cone.
-fn within_angle_of_cone(direction: &Vector3<f64>, generators: &[Vector3<f64>], angle: f64) -> (Vector3<f64>, bool) {
+fn within_angle_of_cone(
+    direction: &Vector3<f64>,
+    generators: &[Vector3<f64>],
+    angle: f64,
+) -> (Vector3<f64>, bool) {
     let nearest = nearest_in_cone(direction, generators);
     let off = nearest.angle(direction);
     if off <= angle {
@@ -285,9 +291,14 @@ const IN_CONE: f64 = 1e-9;
 
 /// The outward unit normal (in the part's frame) of the flat face of finger part `part` that
 /// manifold point `point` lies on, when it lies on one: the part's support polygon along the
-/// manifold normal `normal` (the face parry clipped), if the point is in its plane. `None` on
-/// a curved part (a ball, a capsule, a cylinder's side).
-fn finger_face_normal(part: &dyn Shape, point: &TrackedContact<()>, normal: Vector) -> Option<Vector> {
+/// manifold normal `normal` (the face parry clipped), if the point is in its plane; and whether
+/// the point is on the face's border (within [`ON_FEATURE`] of one of its edges). `None` on a
+/// curved part (a ball, a capsule, a cylinder's side).
+fn finger_face_normal(
+    part: &dyn Shape,
+    point: &TrackedContact<()>,
+    normal: Vector,
+) -> Option<(Vector, bool)> {
     let (map, _) = part.as_polygonal_feature_map()?;
     let mut face = PolygonalFeature::default();
     map.local_support_feature_toward(normal, point.local_p1, &mut face);
@@ -295,11 +306,24 @@ fn finger_face_normal(part: &dyn Shape, point: &TrackedContact<()>, normal: Vect
         return None;
     }
     let corners = &face.vertices[..face.num_vertices];
-    let face_normal = (corners[2] - corners[1]).cross(corners[0] - corners[1]).try_normalize()?;
+    let face_normal = (corners[2] - corners[1])
+        .cross(corners[0] - corners[1])
+        .try_normalize()?;
     if (point.local_p1 - corners[0]).dot(face_normal).abs() > ON_FEATURE {
         return None;
     }
-    Some(if face_normal.dot(normal) < 0.0 { -face_normal } else { face_normal })
+    let on_border = (0..corners.len()).any(|i| {
+        let (a, b) = (corners[i], corners[(i + 1) % corners.len()]);
+        let along = b - a;
+        let t = ((point.local_p1 - a).dot(along) / along.length_squared()).clamp(0.0, 1.0);
+        (point.local_p1 - (a + along * t)).length() <= ON_FEATURE
+    });
+    let outward = if face_normal.dot(normal) < 0.0 {
+        -face_normal
+    } else {
+        face_normal
+    };
+    Some((outward, on_border))
 }
 
 /// Calls `visit` with finger part `index` of `shape` and its pose in the shape's frame (`None`:
@@ -340,8 +364,11 @@ pub(crate) fn touching_points(
         let Some(manifold_normal) = manifold.local_n1.try_normalize() else {
             continue;
         };
-        let touching: Vec<&TrackedContact<()>> =
-            manifold.points.iter().filter(|point| point.dist <= prediction).collect();
+        let touching: Vec<&TrackedContact<()>> = manifold
+            .points
+            .iter()
+            .filter(|point| point.dist <= prediction)
+            .collect();
         if touching.is_empty() {
             continue;
         }
@@ -362,21 +389,21 @@ pub(crate) fn touching_points(
                             .unwrap_or(along_manifold),
                         NormalSource::ObjectFace,
                     ),
-                    (_, Some(finger_face)) => {
-                        let finger_face = to_object_frame(finger_face);
-                        let cone = surface.cone(manifold.subshape2, feature, &finger_face);
-                        match within_angle_of_cone(&finger_face, &cone, FACE_TILT_BEYOND_SURFACE) {
-                            (normal, true) => (normal, NormalSource::FingerFace),
-                            (normal, false) => (normal, NormalSource::TiltedFingerFace),
+                    (_, finger_face) => {
+                        let cone = surface.cone(manifold.subshape2, feature, &along_manifold);
+                        let tilted = finger_face.map(|(normal, on_border)| {
+                            let normal = to_object_frame(normal);
+                            (
+                                within_angle_of_cone(&normal, &cone, FACE_TILT_BEYOND_SURFACE),
+                                on_border,
+                            )
+                        });
+                        match tilted {
+                            Some(((normal, true), _)) => (normal, NormalSource::FingerFace),
+                            Some(((normal, false), false)) => (normal, NormalSource::TiltedFingerFace),
+                            _ => (pseudo_normal(&cone, &along_manifold), NormalSource::ObjectFeature),
                         }
                     }
-                    _ => (
-                        pseudo_normal(
-                            &surface.cone(manifold.subshape2, feature, &along_manifold),
-                            &along_manifold,
-                        ),
-                        NormalSource::ObjectFeature,
-                    ),
                 };
                 out.push(TouchingPoint {
                     contact: Contact::new(on_object, normal),

@@ -60,7 +60,10 @@ pub fn poses_near_surface(
             }
             let point = a + (b - a) * u + (c - a) * v;
             let inward = -(b - a).cross(&(c - a)).normalize();
-            let tilt_axis = inward.cross(&random_unit(rng)).try_normalize(1e-9).unwrap_or(Vector3::x());
+            let tilt_axis = inward
+                .cross(&random_unit(rng))
+                .try_normalize(1e-9)
+                .unwrap_or(Vector3::x());
             let tilt = UnitQuaternion::from_axis_angle(
                 &nalgebra::Unit::new_normalize(tilt_axis),
                 rng.random::<f64>() * 30f64.to_radians(),
@@ -199,7 +202,10 @@ pub fn mesh_finger_gripper(scratch: &ScratchDir) -> Arc<Gripper> {
     std::fs::write(scratch.join("finger.obj"), obj).unwrap();
     let box_finger = r#"<origin xyz="0 0.005 0"/><geometry><box size="0.02 0.01 0.05"/></geometry>"#;
     assert_eq!(BOX_GRIPPER.matches(box_finger).count(), 2);
-    let urdf = BOX_GRIPPER.replace(box_finger, r#"<geometry><mesh filename="finger.obj"/></geometry>"#);
+    let urdf = BOX_GRIPPER.replace(
+        box_finger,
+        r#"<geometry><mesh filename="finger.obj"/></geometry>"#,
+    );
     std::fs::write(scratch.join("mesh_gripper.urdf"), urdf).unwrap();
     let gripper = Gripper::from_urdf_file(&scratch.join("mesh_gripper.urdf"), None, &UrdfOptions::default());
     Arc::new(gripper.unwrap())
