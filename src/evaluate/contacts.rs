@@ -26,12 +26,13 @@
 //!   (`FACE_TILT_BEYOND_SURFACE`) hovers over the edge or vertex within the contact prediction
 //!   rather than resting on it, and its normal is turned towards the cone until it is 20° out.
 //!   A point on the face's border out of the cone is an edge of the finger across the object's
-//!   edge (a pad's edge over the diagonal of a flat face), and takes the pseudo-normal below.
-//! - **A curved finger surface on an object edge or vertex** (a ball, a capsule, a cylinder's
-//!   side), **a finger edge across one**: the object's pseudo-normal there, the normalised mean of the inward normals of the
-//!   triangles meeting at the edge or vertex. It lies in the object's normal cone and depends on
-//!   the object's feature only; parry's separating direction is undefined where the two touch
-//!   (closing stops at first touch).
+//!   edge or vertex (a pad's edge over the diagonal of a flat face), as below.
+//! - **A finger edge across an object edge or vertex, a curved finger surface on one** (a ball,
+//!   a capsule, a cylinder's side): of the object's normal cone there, the direction nearest to
+//!   the finger's own normal (the face's whose border the point is on, the manifold's for a
+//!   curved surface). A pad lying on a face whose edge crosses the cube's rim pushes along the
+//!   face's normal, not into the rim; parry's separating direction between two triangles is
+//!   undefined where they touch (closing stops at first touch), the faces' normals are not.
 //!
 //! A point within 1 nm (`ON_FEATURE`) of an object triangle's border is on that border's edge
 //! or vertex, not on the face: a finger's edge or vertex first touches the object's edge or
@@ -42,7 +43,7 @@
 //! triangle normal is then turned to the finger's side. A point reported by several manifolds
 //! (neighbouring triangles report a shared vertex each, an edge crossing may end on it) is one
 //! contact, with the mean normal of its most telling reports (an object face before a finger
-//! face in the object's normal cone, before one tilted out of it, before the pseudo-normal),
+//! face in the object's normal cone, before one tilted out of it, before a finger edge),
 //! whatever the order parry visited them in.
 //!
 //! # Reduction
@@ -194,15 +195,6 @@ fn object_feature(object: &GraspObject, triangle: u32, point: &Vector3<f64>) -> 
     (0..3)
         .find(|&i| off_edge(i) <= ON_FEATURE)
         .map_or(ObjectFeature::Face, ObjectFeature::Edge)
-}
-
-/// The object's pseudo-normal at a feature: the normalised mean of the inward normals `cone`
-/// of the triangles meeting there; `fallback` when there are none.
-fn pseudo_normal(cone: &[Vector3<f64>], fallback: &Vector3<f64>) -> Vector3<f64> {
-    cone.iter()
-        .sum::<Vector3<f64>>()
-        .try_normalize(1e-12)
-        .unwrap_or(*fallback)
 }
 
 /// The unit direction within the cone spanned by `generators` (unit vectors) nearest in angle
@@ -401,7 +393,14 @@ pub(crate) fn touching_points(
                         match tilted {
                             Some(((normal, true), _)) => (normal, NormalSource::FingerFace),
                             Some(((normal, false), false)) => (normal, NormalSource::TiltedFingerFace),
-                            _ => (pseudo_normal(&cone, &along_manifold), NormalSource::ObjectFeature),
+                            Some((_, true)) => (
+                                nearest_in_cone(
+                                    &to_object_frame(finger_face.map_or(manifold_normal, |f| f.0)),
+                                    &cone,
+                                ),
+                                NormalSource::FingerEdge,
+                            ),
+                            None => (nearest_in_cone(&along_manifold, &cone), NormalSource::FingerEdge),
                         }
                     }
                 };
@@ -432,8 +431,9 @@ pub(crate) enum NormalSource {
     /// cone (a face that the object passes beyond, or one that only reaches the point with its
     /// border: the side of a box whose pad lies on the object).
     TiltedFingerFace,
-    /// A curved finger on an object edge or vertex: the object's pseudo-normal.
-    ObjectFeature,
+    /// A finger edge across an object edge or vertex, or a curved finger on one: the direction
+    /// of the object's normal cone nearest to the finger's normal.
+    FingerEdge,
 }
 
 /// A point of a contact manifold with its normal and where the normal came from.
@@ -514,4 +514,92 @@ pub(crate) fn representative_contacts(contacts: &[TouchingPoint], count: usize) 
         }
     }
     chosen.into_iter().map(|index| contacts[index]).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{TriangleMesh, from_parry_vector, to_parry_vector};
+    use crate::object::ObjectOptions;
+    use nalgebra::UnitQuaternion;
+    use parry3d_f64::shape::{Compound, ConvexPolyhedron, Cuboid, SharedShape};
+
+    /// A 4 cm cube turned by 45° about z: a vertical edge at y = 2√2 cm, along z.
+    fn turned_cube() -> GraspObject {
+        let (vertices, triangles) = Cuboid::new(Vector::splat(0.02)).to_trimesh();
+        let turn = UnitQuaternion::from_euler_angles(0.0, 0.0, std::f64::consts::FRAC_PI_4);
+        let vertices = vertices
+            .into_iter()
+            .map(|v| turn * from_parry_vector(v))
+            .collect();
+        let mesh = TriangleMesh::from_parts(vertices, triangles).unwrap();
+        GraspObject::from_mesh(mesh, &ObjectOptions::default()).unwrap()
+    }
+
+    #[test]
+    fn a_compound_finger_pushes_along_the_face_of_the_piece_that_touches() {
+        let object = turned_cube();
+        let surface = SurfaceNormals::new(&object);
+        // A pad 2 × 1 × 5 cm above the edge (its face y = 0 of the shape frame 0.1 mm above it),
+        // in two convex pieces, each described in a frame turned by 90° about z: a normal read
+        // in a piece's own frame would be +x, not −y.
+        let turn = UnitQuaternion::from_euler_angles(0.0, 0.0, std::f64::consts::FRAC_PI_2);
+        let pieces = [(-0.01, 0.0), (0.0, 0.01)]
+            .map(|(x0, x1)| {
+                let offset = Vector3::new(0.5 * (x0 + x1), 0.005, 0.0);
+                let piece_pose = Pose::new(offset, turn);
+                let corners: Vec<Vector> = (0..8)
+                    .map(|i| {
+                        let corner = Vector3::new(
+                            if i & 1 == 0 { x0 } else { x1 },
+                            if i & 2 == 0 { 0.0 } else { 0.01 },
+                            if i & 4 == 0 { -0.025 } else { 0.025 },
+                        );
+                        to_parry_vector(&piece_pose.inverse().transform_point(&corner))
+                    })
+                    .collect();
+                let piece = ConvexPolyhedron::from_convex_hull(&corners).unwrap();
+                (to_parry_pose(&piece_pose), SharedShape::new(piece))
+            })
+            .to_vec();
+        let finger = Compound::new(pieces);
+        let edge = 0.02 * 2f64.sqrt();
+        let pose = Pose::from_translation(Vector3::new(0.0013, edge + 1e-4, 0.0));
+        let mut points = Vec::new();
+        touching_points(&finger, &pose, &object, &surface, 5e-4, &mut points).unwrap();
+        let on_edge: Vec<_> = points
+            .iter()
+            .filter(|p| (p.contact.point.y - edge).abs() < 1e-9)
+            .collect();
+        assert!(!on_edge.is_empty(), "{points:?}");
+        for point in on_edge {
+            assert!((point.contact.normal + Vector3::y()).norm() < 1e-9, "{point:?}");
+            assert_eq!(point.source, NormalSource::FingerFace);
+        }
+    }
+
+    #[test]
+    fn the_nearest_direction_of_a_cone_is_the_direction_itself_inside_and_on_its_side_outside() {
+        let (x, y, z) = (Vector3::x(), Vector3::y(), Vector3::z());
+        let inside = Vector3::new(1.0, 2.0, 3.0).normalize();
+        assert_eq!(nearest_in_cone(&inside, &[x, y, z]), inside);
+        let above = Vector3::new(1.0, 1.0, 1.0).normalize();
+        let side = nearest_in_cone(&above, &[x, y]);
+        assert!(
+            (side - Vector3::new(1.0, 1.0, 0.0).normalize()).norm() < 1e-12,
+            "{side:?}"
+        );
+        let beyond = Vector3::new(-1.0, 0.5, 0.0).normalize();
+        assert!((nearest_in_cone(&beyond, &[x, y]) - y).norm() < 1e-12);
+        // Within 20° of the cone a direction stands; farther out it is turned to 20° out.
+        let tilted = UnitQuaternion::from_euler_angles(0.3, 0.0, 0.0) * y;
+        assert_eq!(
+            within_angle_of_cone(&tilted, &[x, y], FACE_TILT_BEYOND_SURFACE),
+            (tilted, false)
+        );
+        let far = UnitQuaternion::from_euler_angles(0.6, 0.0, 0.0) * y;
+        let (turned, inside) = within_angle_of_cone(&far, &[x, y], FACE_TILT_BEYOND_SURFACE);
+        assert!(!inside && (turned.angle(&y) - FACE_TILT_BEYOND_SURFACE).abs() < 1e-12);
+        assert!(within_angle_of_cone(&y, &[x, y], FACE_TILT_BEYOND_SURFACE).1);
+    }
 }
