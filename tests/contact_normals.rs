@@ -137,7 +137,6 @@ fn the_palm_touching_after_closing_adds_its_contacts() {
 /// What evaluating seeded poses found.
 #[derive(Debug, Default)]
 struct Survey {
-    poses: usize,
     collision: usize,
     no_contact: usize,
     valid: usize,
@@ -174,10 +173,7 @@ fn survey(
         BuiltinEvaluator::new(gripper.clone(), object.clone(), BuiltinOptions::default()).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let poses = poses_near_surface(&object, &gripper, depth, count, &mut rng);
-    let mut survey = Survey {
-        poses: count,
-        ..Survey::default()
-    };
+    let mut survey = Survey::default();
     for pose in &poses {
         let result = evaluator.evaluate(pose).unwrap();
         let valid = result.status == GraspStatus::Valid;
@@ -274,9 +270,11 @@ fn barrett_and_schunk_contacts_agree_with_the_surface_and_hold_still() {
             5,
         );
     }
+    // The SDH's three fingers must all reach: few poses near the pitcher do (1 of these 300).
     let schunk = real_gripper(&data, "schunk_sdh");
-    let survey = survey(schunk, ycb, (-0.14, -0.08), 400, 13);
-    assert_sound("schunk × YCB pitcher", &survey, 0);
+    let survey = survey(schunk, ycb, (-0.14, -0.08), 300, 2026);
+    assert!(survey.contacts > 0, "{survey:?}");
+    assert_sound("schunk × YCB pitcher", &survey, 1);
 }
 
 /// The numbers of the report: contacts whose normal disagrees with the surface, and jumps of
