@@ -59,7 +59,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         counts.darts_attempted,
         counts.darts_outside_regions,
         stats.evaluations.total(),
-        stats.sampler.elapsed.as_secs_f64(),
+        stats.elapsed.as_secs_f64(),
         stats.evaluating_time.as_secs_f64(),
     );
     for grasp in learner.grasps().iter().take(5) {

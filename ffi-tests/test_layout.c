@@ -12,7 +12,7 @@ _Static_assert(GMC_STATUS_INVALID_ARGUMENT == 1 && GMC_STATUS_NULL_POINTER == 2 
                    GMC_STATUS_BUFFER_TOO_SMALL == 3 && GMC_STATUS_PANIC == 4 &&
                    GMC_STATUS_IO_ERROR == 5 && GMC_STATUS_PARSE_ERROR == 6 &&
                    GMC_STATUS_NUMERICAL_ERROR == 7 && GMC_STATUS_CALLBACK_FAILED == 8 &&
-                   GMC_STATUS_CANCELLED == 9,
+                   GMC_STATUS_CANCELLED == 9 && GMC_STATUS_INCOMPLETE == 10,
                "status values are never renumbered");
 
 int main(void) {

@@ -46,6 +46,12 @@
 
 
 /**
+ * The most surface points a search goes through at its finest level; the spacing of a larger
+ * surface grows to keep within it.
+ */
+#define MAX_SURFACE_POINTS (1 << 16)
+
+/**
  * The fingers closed onto the object in force closure (ε > 0).
  */
 #define GMC_GRASP_VALID 0
@@ -156,6 +162,21 @@
 #define GMC_BIAS_STRONG 2
 
 /**
+ * `gmc_learner_progress.phase`: drawing the rough sketch.
+ */
+#define GMC_LEARNER_PHASE_SKETCH 0
+
+/**
+ * `gmc_learner_progress.phase`: a burn-in iteration.
+ */
+#define GMC_LEARNER_PHASE_BURN_IN 1
+
+/**
+ * `gmc_learner_progress.phase`: a post-burn-in iteration.
+ */
+#define GMC_LEARNER_PHASE_SAMPLING 2
+
+/**
  * `gmc_sampler_options.algorithm`: random-walk Metropolis–Hastings, `N(x, σ² I)` steps with
  * `σ = proposal_scale`.
  */
@@ -242,6 +263,12 @@ enum gmc_status
    * The caller's progress callback asked to stop; the work done so far is kept.
    */
   GMC_STATUS_CANCELLED = 9,
+  /**
+   * The work ran to its end without finding all that was asked (`gmc_demonstrate`: fewer
+   * demonstrations than `count`); what was found was written, and the message says why
+   * the rest was not.
+   */
+  GMC_STATUS_INCOMPLETE = 10,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L
@@ -550,9 +577,16 @@ typedef struct gmc_demonstration_options {
    */
   double min_separation;
   /**
-   * Surface points tried before giving up.
+   * Surface points searched before giving up; 0 (default): on until the surface is
+   * exhausted.
    */
   size_t max_surface_points;
+  /**
+   * Spacing of the surface points at the finest level (metres, > 0; default 0.005): the
+   * surface is exhausted when points this far apart cover it. Absent from a struct of an
+   * older header: the default.
+   */
+  double surface_spacing;
 } gmc_demonstration_options;
 
 /**
@@ -572,6 +606,120 @@ typedef struct gmc_demonstration {
    */
   double surface_point[3];
 } gmc_demonstration;
+
+/**
+ * What a demonstration search did, written by `gmc_demonstrate_with_progress`; set
+ * `struct_size` to `sizeof(gmc_demonstration_statistics)` first.
+ */
+typedef struct gmc_demonstration_statistics {
+  /**
+   * Set by the caller: `sizeof(gmc_demonstration_statistics)`.
+   */
+  uint32_t struct_size;
+  /**
+   * Surface points the search goes through, all levels together.
+   */
+  size_t surface_points;
+  /**
+   * Their spacing at the finest level (metres): `surface_spacing`, or coarser on a surface
+   * that would need more than 65536 points.
+   */
+  double spacing;
+  /**
+   * Surface points whose grid was evaluated.
+   */
+  size_t searched;
+  /**
+   * Surface points passed over, within `min_separation` of a demonstration's surface point.
+   */
+  size_t skipped;
+  /**
+   * Searched points with no valid grasp in their grid.
+   */
+  size_t without_valid_grasp;
+  /**
+   * Searched points whose best valid grasp was within `min_separation` of a demonstration.
+   */
+  size_t too_close;
+  /**
+   * Evaluations by verdict: valid.
+   */
+  uint64_t evaluations_valid;
+  /**
+   * ... the open gripper collided.
+   */
+  uint64_t evaluations_collision;
+  /**
+   * ... a finger closed without touching.
+   */
+  uint64_t evaluations_no_contact;
+  /**
+   * ... contacts without force closure.
+   */
+  uint64_t evaluations_no_force_closure;
+  /**
+   * ... Qhull could not score the contacts (taken as invalid).
+   */
+  uint64_t evaluations_unscored;
+  /**
+   * Every evaluation made: the sum of the counts by verdict.
+   */
+  uint64_t evaluations;
+  /**
+   * Whether every surface point was gone through.
+   */
+  bool exhausted;
+  /**
+   * Seconds the search took.
+   */
+  double elapsed_seconds;
+  /**
+   * Of those, seconds inside the evaluator.
+   */
+  double evaluating_seconds;
+} gmc_demonstration_statistics;
+
+/**
+ * Where a demonstration search is; passed to the progress callback of
+ * `gmc_demonstrate_with_progress` after every evaluation and every surface point passed over.
+ */
+typedef struct gmc_demonstration_progress {
+  /**
+   * `sizeof(gmc_demonstration_progress)` of the library: fields beyond the caller's header
+   * are newer ones.
+   */
+  uint32_t struct_size;
+  /**
+   * Demonstrations found so far.
+   */
+  size_t found;
+  /**
+   * Demonstrations asked for.
+   */
+  size_t count;
+  /**
+   * Surface points searched or passed over so far, of `surface_points`.
+   */
+  size_t surface_points_done;
+  /**
+   * Surface points the search goes through when it finds too few.
+   */
+  size_t surface_points;
+  /**
+   * Evaluations made so far.
+   */
+  uint64_t evaluations;
+} gmc_demonstration_progress;
+
+/**
+ * The progress callback of `gmc_demonstrate_with_progress`, with the convention of
+ * `gmc_learner_progress_fn`: called with the caller's `user_data` on the calling thread;
+ * return 0 to go on, anything else to stop (`GMC_STATUS_CANCELLED`). `progress` is valid
+ * during the call only; the callback must not call into the same evaluator, and C++ must not
+ * throw out of it.
+ */
+typedef int32_t (*gmc_demonstration_progress_fn)(void *user_data,
+                                                 const struct gmc_demonstration_progress *progress);
 
 /**
  * One joint of a finger in a grasp spec given through `gmc_gripper_options`.
@@ -893,13 +1041,37 @@ typedef struct gmc_learner_progress {
    * Distinct valid grasps learned so far.
    */
   uint64_t distinct_grasps;
+  /**
+   * `GMC_LEARNER_PHASE_SKETCH` (in `gmc_learner_new_with_progress`, drawing the rough
+   * sketch: only the `sketch_*` fields move), `GMC_LEARNER_PHASE_BURN_IN` or
+   * `GMC_LEARNER_PHASE_SAMPLING` (in `gmc_learner_run`).
+   */
+  uint32_t phase;
+  /**
+   * Proposals kept in the sketch so far, of `sketch_size`; in a run, the sketch's points.
+   */
+  uint64_t sketch_points;
+  /**
+   * Proposals the sketch holds when full (`options.sketch_size`); 0 in a run.
+   */
+  uint64_t sketch_size;
+  /**
+   * Evaluations made for the sketch so far (the demonstrations' included), at most
+   * `sketch_max_evaluations`; 0 in a run.
+   */
+  uint64_t sketch_evaluations;
+  /**
+   * `options.sketch_max_evaluations`; 0 in a run.
+   */
+  uint64_t sketch_max_evaluations;
 } gmc_learner_progress;
 
 /**
- * The progress callback of `gmc_learner_run`: called with the caller's `user_data` after
- * every iteration, on the calling thread; return 0 to go on, anything else to stop the run
+ * The progress callback of `gmc_learner_run` (after every iteration) and of
+ * `gmc_learner_new_with_progress` (after every proposal of the rough sketch): called with
+ * the caller's `user_data` on the calling thread; return 0 to go on, anything else to stop
  * there (`GMC_STATUS_CANCELLED`). `progress` is valid during the call only. It must not call
- * functions on the same learner, and C++ must not throw out of it.
+ * functions on the same learner or evaluator, and C++ must not throw out of it.
  */
 typedef int32_t (*gmc_learner_progress_fn)(void *user_data,
                                            const struct gmc_learner_progress *progress);
@@ -1010,7 +1182,8 @@ typedef struct gmc_learner_statistics {
    */
   uint64_t evaluations_failed;
   /**
-   * Seconds spent in `gmc_learner_new` (sketch excluded) and `gmc_learner_run`.
+   * Seconds spent in `gmc_learner_new` (sketch excluded) and `gmc_learner_run`: at least
+   * `evaluating_seconds`.
    */
   double elapsed_seconds;
   /**
@@ -1045,6 +1218,15 @@ typedef struct gmc_learner_statistics {
    * ν in use (NAN for the random walk).
    */
   double proposal_scale;
+  /**
+   * Every evaluation of the demonstrations and the chain: the sum of the `evaluations_*`
+   * counts (each grasp evaluated once: the chain's start is a demonstration's evaluation).
+   */
+  uint64_t evaluations;
+  /**
+   * Of `sketch_seconds`, seconds inside the evaluator.
+   */
+  double sketch_evaluating_seconds;
 } gmc_learner_statistics;
 
 /**
@@ -1384,8 +1566,8 @@ gmc_status gmc_evaluator_evaluate(const struct gmc_evaluator *evaluator,
 
 /**
  * Fills `options` with the defaults of `gmc_demonstrate`: 5 demonstrations 2 cm apart, seed
- * 0, approach +z, tilts up to 40° in 2 rings of 6, 8 rolls, depths −2 to +1 cm in 4 steps, up
- * to 400 surface points.
+ * 0, approach +z, tilts up to 40° in 2 rings of 6, 8 rolls, depths −2 to +1 cm in 4 steps,
+ * surface points down to 5 mm apart, searched until the surface is exhausted.
  *
  * # Safety
  * `options` is NULL or valid for writing one `gmc_demonstration_options`.
@@ -1395,12 +1577,18 @@ gmc_status gmc_demonstration_options_default(struct gmc_demonstration_options *o
 
 /**
  * Makes demonstrations as the paper does in simulation: from surface points of `object`,
- * the valid grasp of highest ε over approach directions, rolls and depths, judged by
- * `evaluator`.
+ * spread over it coarse to fine, the valid grasp of highest ε over approach directions,
+ * rolls and depths, judged by `evaluator`. `gmc_demonstrate_with_progress` without
+ * statistics or progress.
  *
- * Writes up to `capacity` demonstrations into `out` and their number into `*out_count`. When
- * the surface points run out first, fewer than `options->count` are written and the call
- * still succeeds: check `*out_count`. Deterministic for a given seed.
+ * Writes the demonstrations into `out`, which holds `capacity >= options->count`, and their
+ * number into `*out_count`. Deterministic for a given seed. Returns `GMC_STATUS_INCOMPLETE`
+ * when the surface is exhausted (or `max_surface_points` searched) with fewer than
+ * `options->count` found: those found are written all the same, and the message gives the
+ * verdicts of the evaluations and what became of the surface points. Fails before any
+ * evaluation with `GMC_STATUS_NULL_POINTER`, `GMC_STATUS_INVALID_ARGUMENT` (an option out of
+ * its domain) or `GMC_STATUS_BUFFER_TOO_SMALL` (`capacity < options->count`), and with the
+ * evaluator's status when an evaluation fails (nothing written then).
  *
  * # Safety
  * `evaluator` and `object` are NULL or live handles; `options` NULL or filled; `out` valid
@@ -1413,6 +1601,32 @@ gmc_status gmc_demonstrate(const struct gmc_evaluator *evaluator,
                            struct gmc_demonstration *out,
                            size_t capacity,
                            size_t *out_count);
+
+/**
+ * `gmc_demonstrate`, writing what the search did into `*statistics` (NULL: not wanted) and
+ * calling `progress(user_data, ...)` (NULL: none) after every evaluation and every surface
+ * point passed over.
+ *
+ * The demonstrations found, `*out_count` and `*statistics` are written on `GMC_STATUS_OK`,
+ * on `GMC_STATUS_INCOMPLETE` (fewer found than asked, see `gmc_demonstrate`) and on
+ * `GMC_STATUS_CANCELLED` (`progress` returned nonzero: the search stopped there). Fails
+ * besides as `gmc_demonstrate` does, and with `GMC_STATUS_INVALID_ARGUMENT` for a
+ * `statistics->struct_size` below the first version's.
+ *
+ * # Safety
+ * As `gmc_demonstrate`; `statistics` NULL or valid for its `struct_size` bytes; `progress`
+ * honours `gmc_demonstration_progress_fn`.
+ */
+GMC_MUST_USE
+gmc_status gmc_demonstrate_with_progress(const struct gmc_evaluator *evaluator,
+                                         const struct gmc_object *object,
+                                         const struct gmc_demonstration_options *options,
+                                         struct gmc_demonstration *out,
+                                         size_t capacity,
+                                         size_t *out_count,
+                                         struct gmc_demonstration_statistics *statistics,
+                                         gmc_demonstration_progress_fn progress,
+                                         void *user_data);
 
 /**
  * Fills `options` with the defaults: no search paths, no spec (the parallel-jaw default),
@@ -1627,8 +1841,11 @@ GMC_MUST_USE gmc_status gmc_learner_options_default(struct gmc_learner_options *
  * `GMC_STATUS_INVALID_ARGUMENT` (no demonstrations, a non-finite or non-unit pose — the
  * message gives its index —, a struct_size below the first version's, an unknown
  * `algorithm` or `bias`, an option out of its domain; the message names the field) before
- * any evaluation, or with the evaluator's status when an evaluation fails
+ * any evaluation; with `GMC_STATUS_INVALID_ARGUMENT` too when every demonstration is an
+ * invalid grasp for the evaluator (the message gives how many were evaluated and their
+ * verdicts); or with the evaluator's status when an evaluation fails
  * (`GMC_STATUS_CALLBACK_FAILED` for a callback evaluator). `*out` is written only on success.
+ * `gmc_learner_new_with_progress` without progress.
  *
  * # Safety
  * `evaluator` is NULL or a live handle; `demonstrations` is NULL or valid for `count` poses;
@@ -1641,6 +1858,23 @@ gmc_status gmc_learner_new(const struct gmc_evaluator *evaluator,
                            size_t count,
                            const struct gmc_learner_options *options,
                            struct gmc_learner **out);
+
+/**
+ * `gmc_learner_new`, calling `progress(user_data, ...)` (NULL: none) after every proposal
+ * of the rough sketch it draws (phase `GMC_LEARNER_PHASE_SKETCH`). Returns
+ * `GMC_STATUS_CANCELLED` when `progress` returned nonzero; no learner is made then.
+ *
+ * # Safety
+ * As `gmc_learner_new`; `progress` honours `gmc_learner_progress_fn`.
+ */
+GMC_MUST_USE
+gmc_status gmc_learner_new_with_progress(const struct gmc_evaluator *evaluator,
+                                         const struct gmc_pose *demonstrations,
+                                         size_t count,
+                                         const struct gmc_learner_options *options,
+                                         gmc_learner_progress_fn progress,
+                                         void *user_data,
+                                         struct gmc_learner **out);
 
 /**
  * Runs the learner: the burn-in first if it has not run yet, then `iterations` post-burn-in

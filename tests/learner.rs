@@ -131,14 +131,16 @@ fn the_chain_finds_many_valid_grasps_and_the_statistics_add_up() {
     };
     assert!(near(0) > 20 && near(1) > 20, "{} and {} grasps", near(0), near(1));
     assert!(stats.sampler.sampling.darts_accepted > 0);
-    // Evaluations: the demonstrations', then the chain's (its start again included).
+    // Evaluations: the demonstrations', then the chain's, whose start (a demonstration) is
+    // not evaluated again.
     assert_eq!(
         stats.evaluations.total(),
-        demonstrations().len() as u64 + stats.sampler.target_evaluations
+        demonstrations().len() as u64 + stats.sampler.target_evaluations - 1
     );
     assert_eq!(stats.evaluations.failed, 0);
     assert_eq!(stats.valid_demonstrations, 4);
-    assert!(stats.evaluating_time <= stats.sampler.elapsed + stats.sketch_elapsed);
+    assert!(stats.evaluating_time <= stats.elapsed);
+    assert!(stats.sketch_evaluating_time <= stats.sketch_elapsed);
     assert!(stats.grasp_spread > 0.0 && stats.kernel_width > 0.0 && stats.scale > 0.0);
     assert_eq!(stats.sketch_points, 300);
 }
@@ -370,7 +372,7 @@ fn learns_valid_grasps_of_the_bundled_pitcher_with_the_built_in_evaluator() {
         let again = evaluator.evaluate(&grasp.pose).unwrap();
         assert_eq!((again.status, again.quality), (GraspStatus::Valid, grasp.quality));
     }
-    let overhead = 1.0 - stats.evaluating_time.as_secs_f64() / stats.sampler.elapsed.as_secs_f64();
+    let overhead = 1.0 - stats.evaluating_time.as_secs_f64() / stats.elapsed.as_secs_f64();
     eprintln!("learner overhead beyond the evaluator: {:.1} %", 100.0 * overhead);
 }
 

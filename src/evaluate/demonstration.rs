@@ -2,17 +2,29 @@
 //! surface, search the approach direction and the roll about it for the valid grasp of
 //! highest quality.
 //!
-//! A surface point `s` (area-weighted uniform over the mesh) has the inward normal `n`. The
-//! approach direction `d` runs over `n` and rings of directions tilted from it; the gripper is
-//! turned so that its approach axis points along `d`, rolled about `d` by each roll angle, and
-//! placed with its frame at `s + depth · d` for each depth (negative: the frame stays outside
-//! the surface). The best valid candidate of a point is a demonstration; points are drawn until
-//! enough demonstrations, each at least `min_separation` from the others, are found.
+//! A surface point `s` has the inward normal `n`. The approach direction `d` runs over `n` and
+//! rings of directions tilted from it; the gripper is turned so that its approach axis points
+//! along `d`, rolled about `d` by each roll angle, and placed with its frame at `s + depth · d`
+//! for each depth (negative: the frame stays outside the surface). The best valid candidate of
+//! a point is a demonstration when it is at least `min_separation` from the others.
+//!
+//! The surface points come from a seeded, area-uniform draw thinned coarse to fine: first
+//! points at least `min_separation` apart (the spacing halved down from it until it reaches
+//! `surface_spacing`), each level adding points at least its spacing from every point before,
+//! so the search spreads over the whole surface before it grows dense, and never tries a point
+//! twice. Two points on opposite sides of a thin wall (normals more than 90° apart) do not
+//! crowd each other out. When the finest level is done the surface is exhausted: every part of
+//! it is within about `surface_spacing` of a point tried.
+
+use std::collections::HashMap;
+use std::fmt;
+use std::ops::ControlFlow;
+use std::time::{Duration, Instant};
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use rand::RngExt;
 
-use super::{EvaluateError, GraspEvaluator, GraspStatus};
+use super::{EvaluateError, EvaluationCounts, EvaluationTally, GraspEvaluator, GraspStatus};
 use crate::object::GraspObject;
 use crate::pose::Pose;
 
@@ -49,14 +61,20 @@ pub struct DemonstrationOptions {
     pub depth_steps: usize,
     /// Smallest distance between the positions of two demonstrations (metres).
     pub min_separation: f64,
-    /// Surface points tried before giving up.
-    pub max_surface_points: usize,
+    /// The spacing of the surface points at the finest level (metres, > 0): the search is
+    /// exhausted when points this far apart cover the surface. A surface so large that this
+    /// would take more than [`MAX_SURFACE_POINTS`] points is covered at the spacing that
+    /// takes that many ([`DemonstrationStats::spacing`]).
+    pub surface_spacing: f64,
+    /// Surface points searched (their grid evaluated) before giving up, or `None`: on until
+    /// the surface is exhausted.
+    pub max_surface_points: Option<usize>,
 }
 
 impl Default for DemonstrationOptions {
     /// Five demonstrations 2 cm apart; approach along +z of the gripper, tilts of 0, 20° and
-    /// 40° (6 directions a ring), 8 rolls, depths −2 to +1 cm in 4 steps; up to 400 surface
-    /// points.
+    /// 40° (6 directions a ring), 8 rolls, depths −2 to +1 cm in 4 steps; surface points down
+    /// to 5 mm apart, searched until the surface is exhausted.
     fn default() -> Self {
         Self {
             count: 5,
@@ -68,9 +86,61 @@ impl Default for DemonstrationOptions {
             depth_range: (-0.02, 0.01),
             depth_steps: 4,
             min_separation: 0.02,
-            max_surface_points: 400,
+            surface_spacing: 0.005,
+            max_surface_points: None,
         }
     }
+}
+
+/// What a demonstration search did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DemonstrationStats {
+    /// Surface points the search goes through, all levels together.
+    pub surface_points: usize,
+    /// Their spacing at the finest level (metres): `surface_spacing`, or coarser on a surface
+    /// that would need more than [`MAX_SURFACE_POINTS`].
+    pub spacing: f64,
+    /// Surface points whose grid was evaluated.
+    pub searched: usize,
+    /// Surface points passed over, within `min_separation` of a demonstration's surface point.
+    pub skipped: usize,
+    /// Searched points with no valid grasp in their grid.
+    pub without_valid_grasp: usize,
+    /// Searched points whose best valid grasp was within `min_separation` of a demonstration.
+    pub too_close: usize,
+    /// The verdicts of every evaluation made.
+    pub evaluations: EvaluationCounts,
+    /// Whether every surface point was gone through.
+    pub exhausted: bool,
+    /// The time the search took.
+    pub elapsed: Duration,
+    /// Of that, the time inside the evaluator.
+    pub evaluating_time: Duration,
+}
+
+/// Where a demonstration search is, given to the progress callback after every evaluation and
+/// every surface point passed over.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DemonstrationProgress {
+    /// Demonstrations found so far.
+    pub found: usize,
+    /// Demonstrations asked for.
+    pub count: usize,
+    /// Surface points searched or passed over so far, of [`DemonstrationProgress::surface_points`].
+    pub surface_points_done: usize,
+    /// Surface points the search goes through when it finds too few.
+    pub surface_points: usize,
+    /// Evaluations made so far.
+    pub evaluations: u64,
+}
+
+/// The demonstrations a search found, with what it took.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DemonstrationOutcome {
+    /// The demonstrations, as many as asked for.
+    pub demonstrations: Vec<Demonstration>,
+    /// What the search did.
+    pub stats: DemonstrationStats,
 }
 
 /// Why no demonstrations could be made.
@@ -78,26 +148,70 @@ impl Default for DemonstrationOptions {
 pub enum DemonstrationError {
     /// An evaluation failed.
     Evaluate(EvaluateError),
-    /// Fewer than the requested demonstrations were found in the surface points allowed.
+    /// Fewer than the requested demonstrations were found: the surface was exhausted, or
+    /// `max_surface_points` were searched ([`DemonstrationStats::exhausted`] tells which).
     TooFew {
-        /// How many were found.
+        /// The demonstrations found.
         found: Vec<Demonstration>,
-        /// How many surface points were tried.
-        tried: usize,
+        /// How many were asked for.
+        wanted: usize,
+        /// What the search did: how many points were tried, the verdicts of the evaluations.
+        stats: DemonstrationStats,
+    },
+    /// The progress callback asked to stop.
+    Cancelled {
+        /// The demonstrations found until then.
+        found: Vec<Demonstration>,
+        /// What the search did until then.
+        stats: DemonstrationStats,
     },
     /// The options are out of range.
     InvalidOptions(String),
 }
 
-impl std::fmt::Display for DemonstrationError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl DemonstrationStats {
+    /// How the surface points went: searched, without a valid grasp, too close, passed over.
+    fn describe_points(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} surface point(s) searched ({} without a valid grasp, {} whose best valid grasp was \
+             too close to a demonstration), {} passed over near a demonstration; {}",
+            self.searched, self.without_valid_grasp, self.too_close, self.skipped, self.evaluations
+        )
+    }
+}
+
+impl fmt::Display for DemonstrationError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             DemonstrationError::Evaluate(error) => write!(f, "{error}"),
-            DemonstrationError::TooFew { found, tried } => write!(
-                f,
-                "found {} valid demonstration(s) from {tried} surface points; try more points or another grid",
-                found.len()
-            ),
+            DemonstrationError::TooFew { found, wanted, stats } => {
+                write!(f, "found {} of {wanted} demonstration(s): ", found.len())?;
+                if stats.exhausted {
+                    write!(
+                        f,
+                        "the surface is exhausted (all {} surface points, down to {} m apart)",
+                        stats.surface_points, stats.spacing
+                    )?;
+                } else {
+                    write!(
+                        f,
+                        "max_surface_points reached ({} of {} surface points)",
+                        stats.searched, stats.surface_points
+                    )?;
+                }
+                write!(f, "; ")?;
+                stats.describe_points(f)?;
+                write!(
+                    f,
+                    "; try a grid that fits the gripper (approach axis, depths, tilts), a smaller \
+                     min_separation or a finer surface_spacing"
+                )
+            }
+            DemonstrationError::Cancelled { found, stats } => {
+                write!(f, "cancelled after {} demonstration(s): ", found.len())?;
+                stats.describe_points(f)
+            }
             DemonstrationError::InvalidOptions(reason) => {
                 write!(f, "invalid demonstration options: {reason}")
             }
@@ -107,54 +221,16 @@ impl std::fmt::Display for DemonstrationError {
 
 impl std::error::Error for DemonstrationError {}
 
-/// A uniformly random point of the surface, by area, with the inward unit normal there.
-fn surface_point(
-    object: &GraspObject,
-    cumulative_area: &[f64],
-    rng: &mut (impl RngExt + ?Sized),
-) -> (Vector3<f64>, Vector3<f64>) {
-    let mesh = object.trimesh();
-    let total = cumulative_area[cumulative_area.len() - 1];
-    let pick = rng.random::<f64>() * total;
-    let index = cumulative_area
-        .partition_point(|area| *area < pick)
-        .min(cumulative_area.len() - 1);
-    let [a, b, c] = mesh.indices()[index].map(|i| {
-        let v = mesh.vertices()[i as usize];
-        Vector3::new(v.x, v.y, v.z)
-    });
-    let (mut u, mut v) = (rng.random::<f64>(), rng.random::<f64>());
-    if u + v > 1.0 {
-        (u, v) = (1.0 - u, 1.0 - v);
-    }
-    let point = a + (b - a) * u + (c - a) * v;
-    let outward = (b - a).cross(&(c - a)).normalize();
-    (point, -outward)
-}
-
-/// The approach directions around the inward normal `normal`.
-fn approach_directions(normal: &Vector3<f64>, options: &DemonstrationOptions) -> Vec<Unit<Vector3<f64>>> {
-    let helper = if normal.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
-    let side = Unit::new_normalize(normal.cross(&helper));
-    let mut directions = vec![Unit::new_normalize(*normal)];
-    for ring_index in 1..=options.tilt_rings {
-        let tilt = options.max_tilt * ring_index as f64 / options.tilt_rings as f64;
-        let ring = options.ring_directions;
-        for k in 0..ring {
-            let azimuth = std::f64::consts::TAU * k as f64 / ring as f64;
-            let axis = UnitQuaternion::from_axis_angle(&Unit::new_normalize(*normal), azimuth) * side;
-            directions.push(UnitQuaternion::from_axis_angle(&axis, tilt) * Unit::new_normalize(*normal));
-        }
-    }
-    directions
-}
-
 /// The most grasp poses [`demonstrate`] tries per surface point: directions × rolls × depths.
 pub const MAX_POSES_PER_SURFACE_POINT: u64 = 1 << 20;
+
+/// The most surface points a search goes through at its finest level; the spacing of a larger
+/// surface grows to keep within it.
+pub const MAX_SURFACE_POINTS: usize = 1 << 16;
+
+/// Points of the area-uniform draw per `spacing²` of surface: enough that the thinned levels
+/// leave no gap much wider than their spacing.
+const DRAWS_PER_SPACING_SQUARED: f64 = 8.0;
 
 impl DemonstrationOptions {
     /// Why these options cannot be searched, naming the first field out of its domain.
@@ -165,6 +241,7 @@ impl DemonstrationOptions {
             ("depth_range (max_depth)", far),
             ("max_tilt", self.max_tilt),
             ("min_separation", self.min_separation),
+            ("surface_spacing", self.surface_spacing),
         ];
         if let Some((name, value)) = finite.iter().find(|(_, value)| !value.is_finite()) {
             return Err(format!("{name} is {value}; it must be finite"));
@@ -175,10 +252,17 @@ impl DemonstrationOptions {
                 self.min_separation
             ));
         }
+        if self.surface_spacing <= 0.0 {
+            return Err(format!(
+                "surface_spacing is {}; it must be > 0",
+                self.surface_spacing
+            ));
+        }
         let positive = [
             ("count", self.count),
             ("rolls", self.rolls),
             ("depth_steps", self.depth_steps),
+            ("max_surface_points", self.max_surface_points.unwrap_or(1)),
             (
                 "ring_directions (with tilt rings)",
                 if self.tilt_rings > 0 {
@@ -206,29 +290,106 @@ impl DemonstrationOptions {
         }
         Ok(())
     }
+
+    /// The depths of the grid, nearest first.
+    fn depths(&self) -> Vec<f64> {
+        let (near, far) = self.depth_range;
+        (0..self.depth_steps)
+            .map(|k| {
+                if self.depth_steps == 1 {
+                    near
+                } else {
+                    near + (far - near) * k as f64 / (self.depth_steps - 1) as f64
+                }
+            })
+            .collect()
+    }
 }
 
-/// Finds `options.count` demonstrations of `object` with `evaluator` (see the module docs).
-///
-/// Deterministic for a given `rng` state. Fails with [`DemonstrationError::TooFew`], carrying
-/// those found, when the surface points run out.
-pub fn demonstrate(
-    evaluator: &dyn GraspEvaluator,
+/// A point of the object's surface with the inward unit normal there.
+#[derive(Clone, Copy, Debug)]
+struct SurfacePoint {
+    point: Vector3<f64>,
+    normal: Vector3<f64>,
+}
+
+/// A uniformly random point of the surface, by area, with the inward unit normal there.
+fn random_surface_point(
+    object: &GraspObject,
+    cumulative_area: &[f64],
+    rng: &mut (impl RngExt + ?Sized),
+) -> SurfacePoint {
+    let mesh = object.trimesh();
+    let total = cumulative_area[cumulative_area.len() - 1];
+    let pick = rng.random::<f64>() * total;
+    let index = cumulative_area
+        .partition_point(|area| *area < pick)
+        .min(cumulative_area.len() - 1);
+    let [a, b, c] = mesh.indices()[index].map(|i| {
+        let v = mesh.vertices()[i as usize];
+        Vector3::new(v.x, v.y, v.z)
+    });
+    let (mut u, mut v) = (rng.random::<f64>(), rng.random::<f64>());
+    if u + v > 1.0 {
+        (u, v) = (1.0 - u, 1.0 - v);
+    }
+    SurfacePoint {
+        point: a + (b - a) * u + (c - a) * v,
+        normal: -(b - a).cross(&(c - a)).normalize(),
+    }
+}
+
+/// Points kept at one spacing, found by the cell of a grid of that spacing.
+struct SpacedPoints {
+    spacing: f64,
+    cells: HashMap<[i64; 3], Vec<SurfacePoint>>,
+}
+
+impl SpacedPoints {
+    fn new(spacing: f64) -> Self {
+        Self {
+            spacing,
+            cells: HashMap::new(),
+        }
+    }
+
+    fn cell(&self, point: &Vector3<f64>) -> [i64; 3] {
+        [0, 1, 2].map(|axis| (point[axis] / self.spacing).floor() as i64)
+    }
+
+    fn insert(&mut self, candidate: SurfacePoint) {
+        self.cells
+            .entry(self.cell(&candidate.point))
+            .or_default()
+            .push(candidate);
+    }
+
+    /// Whether a kept point on the same side of the surface (normals at most 90° apart) is
+    /// nearer to `candidate` than the spacing.
+    fn crowds(&self, candidate: &SurfacePoint) -> bool {
+        let [x, y, z] = self.cell(&candidate.point);
+        (-1..=1).any(|dx| {
+            (-1..=1).any(|dy| {
+                (-1..=1).any(|dz| {
+                    self.cells.get(&[x + dx, y + dy, z + dz]).is_some_and(|kept| {
+                        kept.iter().any(|other| {
+                            other.normal.dot(&candidate.normal) > 0.0
+                                && (other.point - candidate.point).norm() < self.spacing
+                        })
+                    })
+                })
+            })
+        })
+    }
+}
+
+/// The surface points of the search in the order they are tried (see the module docs), with
+/// their finest spacing.
+fn surface_points(
     object: &GraspObject,
     options: &DemonstrationOptions,
     rng: &mut (impl RngExt + ?Sized),
-) -> Result<Vec<Demonstration>, DemonstrationError> {
-    options.check().map_err(DemonstrationError::InvalidOptions)?;
-    let (near, far) = options.depth_range;
-    let depths: Vec<f64> = (0..options.depth_steps)
-        .map(|k| {
-            if options.depth_steps == 1 {
-                near
-            } else {
-                near + (far - near) * k as f64 / (options.depth_steps - 1) as f64
-            }
-        })
-        .collect();
+) -> (Vec<SurfacePoint>, f64) {
     let mesh = object.trimesh();
     let mut running = 0.0;
     let cumulative_area: Vec<f64> = mesh
@@ -240,18 +401,135 @@ pub fn demonstrate(
             running
         })
         .collect();
-    // Not reserved by `count`: a caller may ask for more than the surface points can give.
+    let area = running;
+    let spacing = options
+        .surface_spacing
+        .max((area / MAX_SURFACE_POINTS as f64).sqrt());
+    if !(area > 0.0 && area.is_finite()) {
+        return (Vec::new(), spacing);
+    }
+    let draws = (DRAWS_PER_SPACING_SQUARED * area / (spacing * spacing)).ceil() as usize;
+    // A draw on a degenerate triangle has no normal and stays out.
+    let mut pool: Vec<Option<SurfacePoint>> = (0..draws)
+        .map(|_| Some(random_surface_point(object, &cumulative_area, rng)))
+        .filter(|draw| draw.is_some_and(|d| d.normal.iter().all(|v| v.is_finite())))
+        .collect();
+    let mut spacings = vec![spacing];
+    while let Some(&last) = spacings.last()
+        && 2.0 * last <= options.min_separation
+    {
+        spacings.push(2.0 * last);
+    }
+    let mut ordered: Vec<SurfacePoint> = Vec::new();
+    for &level in spacings.iter().rev() {
+        let mut kept = SpacedPoints::new(level);
+        ordered.iter().for_each(|point| kept.insert(*point));
+        for slot in &mut pool {
+            if let Some(candidate) = *slot
+                && !kept.crowds(&candidate)
+            {
+                kept.insert(candidate);
+                ordered.push(candidate);
+                *slot = None;
+            }
+        }
+    }
+    (ordered, spacing)
+}
+
+/// The approach directions around the inward normal `normal`.
+fn approach_directions(normal: &Vector3<f64>, options: &DemonstrationOptions) -> Vec<Unit<Vector3<f64>>> {
+    let side = perpendicular(normal);
+    let mut directions = vec![Unit::new_normalize(*normal)];
+    for ring_index in 1..=options.tilt_rings {
+        let tilt = options.max_tilt * ring_index as f64 / options.tilt_rings as f64;
+        let ring = options.ring_directions;
+        for k in 0..ring {
+            let azimuth = std::f64::consts::TAU * k as f64 / ring as f64;
+            let axis = UnitQuaternion::from_axis_angle(&Unit::new_normalize(*normal), azimuth) * side;
+            directions.push(UnitQuaternion::from_axis_angle(&axis, tilt) * Unit::new_normalize(*normal));
+        }
+    }
+    directions
+}
+
+/// Finds `options.count` demonstrations of `object` with `evaluator` (see the module docs).
+///
+/// Deterministic for a given `rng` state. Fails with [`DemonstrationError::TooFew`], carrying
+/// those found and what the search did, when the surface is exhausted first.
+pub fn demonstrate(
+    evaluator: &dyn GraspEvaluator,
+    object: &GraspObject,
+    options: &DemonstrationOptions,
+    rng: &mut (impl RngExt + ?Sized),
+) -> Result<Vec<Demonstration>, DemonstrationError> {
+    demonstrate_with_progress(evaluator, object, options, rng, |_| ControlFlow::Continue(()))
+        .map(|outcome| outcome.demonstrations)
+}
+
+/// [`demonstrate`], calling `progress` after every evaluation and every surface point passed
+/// over; `ControlFlow::Break` stops the search with [`DemonstrationError::Cancelled`]. Gives
+/// what the search did with the demonstrations.
+///
+/// A grasp whose contacts Qhull cannot score is taken as invalid
+/// ([`EvaluationCounts::unscored`]); any other evaluator error stops the search.
+pub fn demonstrate_with_progress(
+    evaluator: &dyn GraspEvaluator,
+    object: &GraspObject,
+    options: &DemonstrationOptions,
+    rng: &mut (impl RngExt + ?Sized),
+    mut progress: impl FnMut(&DemonstrationProgress) -> ControlFlow<()>,
+) -> Result<DemonstrationOutcome, DemonstrationError> {
+    let started = Instant::now();
+    options.check().map_err(DemonstrationError::InvalidOptions)?;
+    let depths = options.depths();
+    let (points, spacing) = surface_points(object, options, rng);
+    let mut stats = DemonstrationStats {
+        surface_points: points.len(),
+        spacing,
+        ..DemonstrationStats::default()
+    };
+    let mut tally = EvaluationTally::default();
+    // Not reserved by `count`: a caller may ask for more than the surface can give.
     let mut found: Vec<Demonstration> = Vec::new();
-    for _ in 0..options.max_surface_points {
-        let (point, normal) = surface_point(object, &cumulative_area, rng);
-        if found
+    let finish = |mut stats: DemonstrationStats, tally: &EvaluationTally| {
+        stats.evaluations = tally.counts;
+        stats.evaluating_time = tally.evaluating;
+        stats.elapsed = started.elapsed();
+        stats
+    };
+    let mut report = |stats: &DemonstrationStats, tally: &EvaluationTally, found: usize| {
+        progress(&DemonstrationProgress {
+            found,
+            count: options.count,
+            surface_points_done: stats.searched + stats.skipped,
+            surface_points: stats.surface_points,
+            evaluations: tally.counts.total(),
+        })
+    };
+    for surface in &points {
+        if options.max_surface_points == Some(stats.searched) {
+            return Err(DemonstrationError::TooFew {
+                found,
+                wanted: options.count,
+                stats: finish(stats, &tally),
+            });
+        }
+        let near_a_demonstration = found
             .iter()
-            .any(|demo| (demo.surface_point - point).norm() < options.min_separation)
-        {
+            .any(|demo| (demo.surface_point - surface.point).norm() < options.min_separation);
+        if near_a_demonstration {
+            stats.skipped += 1;
+            if report(&stats, &tally, found.len()).is_break() {
+                return Err(DemonstrationError::Cancelled {
+                    found,
+                    stats: finish(stats, &tally),
+                });
+            }
             continue;
         }
         let mut best: Option<Demonstration> = None;
-        for direction in approach_directions(&normal, options) {
+        for direction in approach_directions(&surface.normal, options) {
             let align = UnitQuaternion::rotation_between_axis(&options.approach_axis, &direction)
                 .unwrap_or_else(|| {
                     UnitQuaternion::from_axis_angle(&perpendicular(&direction), std::f64::consts::PI)
@@ -260,33 +538,54 @@ pub fn demonstrate(
                 let angle = std::f64::consts::TAU * roll as f64 / options.rolls as f64;
                 let orientation = UnitQuaternion::from_axis_angle(&direction, angle) * align;
                 for &depth in &depths {
-                    let pose = Pose::new(point + direction.into_inner() * depth, orientation);
-                    let evaluation = evaluator.evaluate(&pose).map_err(DemonstrationError::Evaluate)?;
-                    let better = best.is_none_or(|b| evaluation.quality > b.quality);
-                    if evaluation.status == GraspStatus::Valid && better {
+                    let pose = Pose::new(surface.point + direction.into_inner() * depth, orientation);
+                    let evaluation = tally
+                        .evaluate(evaluator, &pose)
+                        .map_err(DemonstrationError::Evaluate)?;
+                    if let Some(evaluation) = evaluation
+                        && evaluation.status == GraspStatus::Valid
+                        && best.is_none_or(|b| evaluation.quality > b.quality)
+                    {
                         best = Some(Demonstration {
                             pose,
                             quality: evaluation.quality,
-                            surface_point: point,
+                            surface_point: surface.point,
+                        });
+                    }
+                    if report(&stats, &tally, found.len()).is_break() {
+                        stats.searched += 1;
+                        return Err(DemonstrationError::Cancelled {
+                            found,
+                            stats: finish(stats, &tally),
                         });
                     }
                 }
             }
         }
-        if let Some(demo) = best.filter(|demo| {
-            found
-                .iter()
-                .all(|other| (other.pose.position() - demo.pose.position()).norm() >= options.min_separation)
-        }) {
-            found.push(demo);
-            if found.len() == options.count {
-                return Ok(found);
+        stats.searched += 1;
+        match best {
+            None => stats.without_valid_grasp += 1,
+            Some(demo)
+                if found.iter().all(|other| {
+                    (other.pose.position() - demo.pose.position()).norm() >= options.min_separation
+                }) =>
+            {
+                found.push(demo);
+                if found.len() == options.count {
+                    return Ok(DemonstrationOutcome {
+                        demonstrations: found,
+                        stats: finish(stats, &tally),
+                    });
+                }
             }
+            Some(_) => stats.too_close += 1,
         }
     }
+    stats.exhausted = true;
     Err(DemonstrationError::TooFew {
         found,
-        tried: options.max_surface_points,
+        wanted: options.count,
+        stats: finish(stats, &tally),
     })
 }
 

@@ -5,10 +5,16 @@ mod builtin;
 mod callback;
 mod closing;
 mod contacts;
+mod counts;
 mod demonstration;
 mod evaluation;
 
 pub use builtin::{BuiltinEvaluator, BuiltinOptions};
 pub use callback::{ContactCallbackEvaluator, QualityCallbackEvaluator};
-pub use demonstration::{Demonstration, DemonstrationError, DemonstrationOptions, demonstrate};
+pub use counts::EvaluationCounts;
+pub(crate) use counts::EvaluationTally;
+pub use demonstration::{
+    Demonstration, DemonstrationError, DemonstrationOptions, DemonstrationOutcome, DemonstrationProgress,
+    DemonstrationStats, MAX_SURFACE_POINTS, demonstrate, demonstrate_with_progress,
+};
 pub use evaluation::{EvaluateError, GraspEvaluation, GraspEvaluator, GraspStatus};

@@ -1,6 +1,8 @@
 //! `gmc_evaluator`: the built-in evaluator and the caller's contact and quality callbacks.
 
 use std::ffi::c_void;
+use std::mem::size_of;
+use std::ops::ControlFlow;
 use std::sync::Arc;
 
 use nalgebra::{Unit, Vector3};
@@ -16,9 +18,11 @@ use super::object::gmc_object;
 use super::pointer::{Output, read_sized, read_value, write_default};
 use super::pose::{gmc_pose, read_pose};
 use super::shared::SharedHandle;
+use super::sized_output::SizedOutput;
 use crate::evaluate::{
     BuiltinEvaluator, BuiltinOptions, ContactCallbackEvaluator, DemonstrationError, DemonstrationOptions,
-    EvaluateError, GraspEvaluator, GraspStatus, QualityCallbackEvaluator, demonstrate,
+    DemonstrationStats, EvaluateError, GraspEvaluator, GraspStatus, QualityCallbackEvaluator,
+    demonstrate_with_progress,
 };
 use crate::pose::Pose;
 use crate::quality::{Contact, MAX_WRENCHES};
@@ -496,8 +500,13 @@ pub struct gmc_demonstration_options {
     pub depth_steps: u32,
     /// Smallest distance between two demonstrations (metres).
     pub min_separation: f64,
-    /// Surface points tried before giving up.
+    /// Surface points searched before giving up; 0 (default): on until the surface is
+    /// exhausted.
     pub max_surface_points: usize,
+    /// Spacing of the surface points at the finest level (metres, > 0; default 0.005): the
+    /// surface is exhausted when points this far apart cover it. Absent from a struct of an
+    /// older header: the default.
+    pub surface_spacing: f64,
 }
 
 impl Default for gmc_demonstration_options {
@@ -516,10 +525,15 @@ impl Default for gmc_demonstration_options {
             max_depth: rust.depth_range.1,
             depth_steps: rust.depth_steps as u32,
             min_separation: rust.min_separation,
-            max_surface_points: rust.max_surface_points,
+            max_surface_points: rust.max_surface_points.unwrap_or(0),
+            surface_spacing: rust.surface_spacing,
         }
     }
 }
+
+/// The size of the first published `gmc_demonstration_options`, without `surface_spacing`.
+const FIRST_DEMONSTRATION_OPTIONS_SIZE: usize =
+    std::mem::offset_of!(gmc_demonstration_options, surface_spacing);
 
 /// A demonstrated grasp.
 #[repr(C)]
@@ -533,9 +547,77 @@ pub struct gmc_demonstration {
     pub surface_point: [f64; 3],
 }
 
+/// What a demonstration search did, written by `gmc_demonstrate_with_progress`; set
+/// `struct_size` to `sizeof(gmc_demonstration_statistics)` first.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct gmc_demonstration_statistics {
+    /// Set by the caller: `sizeof(gmc_demonstration_statistics)`.
+    pub struct_size: u32,
+    /// Surface points the search goes through, all levels together.
+    pub surface_points: usize,
+    /// Their spacing at the finest level (metres): `surface_spacing`, or coarser on a surface
+    /// that would need more than 65536 points.
+    pub spacing: f64,
+    /// Surface points whose grid was evaluated.
+    pub searched: usize,
+    /// Surface points passed over, within `min_separation` of a demonstration's surface point.
+    pub skipped: usize,
+    /// Searched points with no valid grasp in their grid.
+    pub without_valid_grasp: usize,
+    /// Searched points whose best valid grasp was within `min_separation` of a demonstration.
+    pub too_close: usize,
+    /// Evaluations by verdict: valid.
+    pub evaluations_valid: u64,
+    /// ... the open gripper collided.
+    pub evaluations_collision: u64,
+    /// ... a finger closed without touching.
+    pub evaluations_no_contact: u64,
+    /// ... contacts without force closure.
+    pub evaluations_no_force_closure: u64,
+    /// ... Qhull could not score the contacts (taken as invalid).
+    pub evaluations_unscored: u64,
+    /// Every evaluation made: the sum of the counts by verdict.
+    pub evaluations: u64,
+    /// Whether every surface point was gone through.
+    pub exhausted: bool,
+    /// Seconds the search took.
+    pub elapsed_seconds: f64,
+    /// Of those, seconds inside the evaluator.
+    pub evaluating_seconds: f64,
+}
+
+/// Where a demonstration search is; passed to the progress callback of
+/// `gmc_demonstrate_with_progress` after every evaluation and every surface point passed over.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gmc_demonstration_progress {
+    /// `sizeof(gmc_demonstration_progress)` of the library: fields beyond the caller's header
+    /// are newer ones.
+    pub struct_size: u32,
+    /// Demonstrations found so far.
+    pub found: usize,
+    /// Demonstrations asked for.
+    pub count: usize,
+    /// Surface points searched or passed over so far, of `surface_points`.
+    pub surface_points_done: usize,
+    /// Surface points the search goes through when it finds too few.
+    pub surface_points: usize,
+    /// Evaluations made so far.
+    pub evaluations: u64,
+}
+
+/// The progress callback of `gmc_demonstrate_with_progress`, with the convention of
+/// `gmc_learner_progress_fn`: called with the caller's `user_data` on the calling thread;
+/// return 0 to go on, anything else to stop (`GMC_STATUS_CANCELLED`). `progress` is valid
+/// during the call only; the callback must not call into the same evaluator, and C++ must not
+/// throw out of it.
+pub type gmc_demonstration_progress_fn =
+    Option<unsafe extern "C" fn(user_data: *mut c_void, progress: *const gmc_demonstration_progress) -> i32>;
+
 /// Fills `options` with the defaults of `gmc_demonstrate`: 5 demonstrations 2 cm apart, seed
-/// 0, approach +z, tilts up to 40° in 2 rings of 6, 8 rolls, depths −2 to +1 cm in 4 steps, up
-/// to 400 surface points.
+/// 0, approach +z, tilts up to 40° in 2 rings of 6, 8 rolls, depths −2 to +1 cm in 4 steps,
+/// surface points down to 5 mm apart, searched until the surface is exhausted.
 ///
 /// # Safety
 /// `options` is NULL or valid for writing one `gmc_demonstration_options`.
@@ -549,12 +631,18 @@ pub unsafe extern "C" fn gmc_demonstration_options_default(
 }
 
 /// Makes demonstrations as the paper does in simulation: from surface points of `object`,
-/// the valid grasp of highest ε over approach directions, rolls and depths, judged by
-/// `evaluator`.
+/// spread over it coarse to fine, the valid grasp of highest ε over approach directions,
+/// rolls and depths, judged by `evaluator`. `gmc_demonstrate_with_progress` without
+/// statistics or progress.
 ///
-/// Writes up to `capacity` demonstrations into `out` and their number into `*out_count`. When
-/// the surface points run out first, fewer than `options->count` are written and the call
-/// still succeeds: check `*out_count`. Deterministic for a given seed.
+/// Writes the demonstrations into `out`, which holds `capacity >= options->count`, and their
+/// number into `*out_count`. Deterministic for a given seed. Returns `GMC_STATUS_INCOMPLETE`
+/// when the surface is exhausted (or `max_surface_points` searched) with fewer than
+/// `options->count` found: those found are written all the same, and the message gives the
+/// verdicts of the evaluations and what became of the surface points. Fails before any
+/// evaluation with `GMC_STATUS_NULL_POINTER`, `GMC_STATUS_INVALID_ARGUMENT` (an option out of
+/// its domain) or `GMC_STATUS_BUFFER_TOO_SMALL` (`capacity < options->count`), and with the
+/// evaluator's status when an evaluation fails (nothing written then).
 ///
 /// # Safety
 /// `evaluator` and `object` are NULL or live handles; `options` NULL or filled; `out` valid
@@ -569,6 +657,49 @@ pub unsafe extern "C" fn gmc_demonstrate(
     capacity: usize,
     out_count: *mut usize,
 ) -> gmc_status {
+    // SAFETY: per the contract, which is that of `gmc_demonstrate_with_progress` without
+    // statistics or progress.
+    unsafe {
+        gmc_demonstrate_with_progress(
+            evaluator,
+            object,
+            options,
+            out,
+            capacity,
+            out_count,
+            std::ptr::null_mut(),
+            None,
+            std::ptr::null_mut(),
+        )
+    }
+}
+
+/// `gmc_demonstrate`, writing what the search did into `*statistics` (NULL: not wanted) and
+/// calling `progress(user_data, ...)` (NULL: none) after every evaluation and every surface
+/// point passed over.
+///
+/// The demonstrations found, `*out_count` and `*statistics` are written on `GMC_STATUS_OK`,
+/// on `GMC_STATUS_INCOMPLETE` (fewer found than asked, see `gmc_demonstrate`) and on
+/// `GMC_STATUS_CANCELLED` (`progress` returned nonzero: the search stopped there). Fails
+/// besides as `gmc_demonstrate` does, and with `GMC_STATUS_INVALID_ARGUMENT` for a
+/// `statistics->struct_size` below the first version's.
+///
+/// # Safety
+/// As `gmc_demonstrate`; `statistics` NULL or valid for its `struct_size` bytes; `progress`
+/// honours `gmc_demonstration_progress_fn`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_demonstrate_with_progress(
+    evaluator: *const gmc_evaluator,
+    object: *const gmc_object,
+    options: *const gmc_demonstration_options,
+    out: *mut gmc_demonstration,
+    capacity: usize,
+    out_count: *mut usize,
+    statistics: *mut gmc_demonstration_statistics,
+    progress: gmc_demonstration_progress_fn,
+    user_data: *mut c_void,
+) -> gmc_status {
     ffi_guard!({
         let out_count = Output::new(out_count, "out_count")?;
         if out.is_null() && capacity > 0 {
@@ -581,6 +712,14 @@ pub unsafe extern "C" fn gmc_demonstrate(
                 gmc_object::borrow(object, "object")?,
             )
         };
+        // SAFETY: per the contract.
+        let statistics = unsafe {
+            SizedOutput::new(
+                statistics,
+                size_of::<gmc_demonstration_statistics>(),
+                "statistics",
+            )
+        }?;
         let raw = if options.is_null() {
             gmc_demonstration_options::default()
         } else {
@@ -589,48 +728,125 @@ pub unsafe extern "C" fn gmc_demonstrate(
                 read_sized(
                     options,
                     gmc_demonstration_options::default(),
-                    std::mem::size_of::<gmc_demonstration_options>(),
+                    FIRST_DEMONSTRATION_OPTIONS_SIZE,
                     "options",
                 )
             }?
         };
-        let axis = Vector3::from(raw.approach_axis);
-        let approach_axis = Unit::try_new(axis, 1e-9)
-            .filter(|_| axis.iter().all(|v| v.is_finite()))
-            .ok_or_else(|| {
-                FfiError::invalid_argument("options.approach_axis", "must be finite and non-zero")
-            })?;
-        let options = DemonstrationOptions {
-            count: raw.count,
-            approach_axis,
-            max_tilt: raw.max_tilt,
-            tilt_rings: raw.tilt_rings as usize,
-            ring_directions: raw.ring_directions as usize,
-            rolls: raw.rolls as usize,
-            depth_range: (raw.min_depth, raw.max_depth),
-            depth_steps: raw.depth_steps as usize,
-            min_separation: raw.min_separation,
-            max_surface_points: raw.max_surface_points,
-        };
-        let mut rng = ChaCha8Rng::seed_from_u64(raw.seed);
-        let found = match demonstrate(handle.evaluator.as_ref(), object, &options, &mut rng) {
-            Ok(found) | Err(DemonstrationError::TooFew { found, .. }) => found,
-            Err(DemonstrationError::Evaluate(error)) => return Err(evaluate_error(error)),
-            Err(DemonstrationError::InvalidOptions(reason)) => {
-                return Err(FfiError::invalid_argument("options", reason));
+        let (options, seed) = demonstration_options(&raw)?;
+        if capacity < options.count {
+            return Err(FfiError::buffer_too_small(
+                "out",
+                capacity,
+                options.count,
+                "demonstrations (options.count)",
+            ));
+        }
+        let mut stopped_with = 0;
+        let searched = demonstrate_with_progress(
+            handle.evaluator.as_ref(),
+            object,
+            &options,
+            &mut ChaCha8Rng::seed_from_u64(seed),
+            |report| {
+                let Some(progress) = progress else {
+                    return ControlFlow::Continue(());
+                };
+                let report = gmc_demonstration_progress {
+                    struct_size: size_of::<gmc_demonstration_progress>() as u32,
+                    found: report.found,
+                    count: report.count,
+                    surface_points_done: report.surface_points_done,
+                    surface_points: report.surface_points,
+                    evaluations: report.evaluations,
+                };
+                // SAFETY: the caller's contract for `progress`; `report` lives across the call.
+                stopped_with = unsafe { progress(user_data, &report) };
+                if stopped_with == 0 {
+                    ControlFlow::Continue(())
+                } else {
+                    ControlFlow::Break(())
+                }
+            },
+        );
+        let (found, stats, ending) = match searched {
+            Ok(outcome) => (outcome.demonstrations, outcome.stats, Ok(())),
+            Err(error) => {
+                let message = error.to_string();
+                match error {
+                    DemonstrationError::TooFew { found, stats, .. } => {
+                        let status = gmc_status::Incomplete;
+                        (found, stats, Err(FfiError { status, message }))
+                    }
+                    DemonstrationError::Cancelled { found, stats } => {
+                        let message = format!("the progress callback returned {stopped_with}: {message}");
+                        let status = gmc_status::Cancelled;
+                        (found, stats, Err(FfiError { status, message }))
+                    }
+                    DemonstrationError::Evaluate(error) => return Err(evaluate_error(error)),
+                    DemonstrationError::InvalidOptions(reason) => {
+                        return Err(FfiError::invalid_argument("options", reason));
+                    }
+                }
             }
         };
-        for (index, demo) in found.iter().take(capacity).enumerate() {
+        for (index, demo) in found.iter().enumerate() {
             let demonstration = gmc_demonstration {
                 pose: demo.pose.into(),
                 quality: demo.quality,
                 surface_point: demo.surface_point.into(),
             };
-            // SAFETY: index < capacity, valid per the contract.
+            // SAFETY: index < found.len() <= options.count <= capacity, valid per the contract.
             unsafe { out.add(index).write(demonstration) };
         }
         // SAFETY: per the contract.
-        unsafe { out_count.write(found.len().min(capacity)) };
-        Ok(())
+        unsafe { out_count.write(found.len()) };
+        if let Some(statistics) = statistics {
+            statistics.write(&c_demonstration_statistics(&stats));
+        }
+        ending
     })
+}
+
+/// The Rust options and the seed of the C options.
+fn demonstration_options(raw: &gmc_demonstration_options) -> Result<(DemonstrationOptions, u64), FfiError> {
+    let axis = Vector3::from(raw.approach_axis);
+    let approach_axis = Unit::try_new(axis, 1e-9)
+        .filter(|_| axis.iter().all(|v| v.is_finite()))
+        .ok_or_else(|| FfiError::invalid_argument("options.approach_axis", "must be finite and non-zero"))?;
+    let options = DemonstrationOptions {
+        count: raw.count,
+        approach_axis,
+        max_tilt: raw.max_tilt,
+        tilt_rings: raw.tilt_rings as usize,
+        ring_directions: raw.ring_directions as usize,
+        rolls: raw.rolls as usize,
+        depth_range: (raw.min_depth, raw.max_depth),
+        depth_steps: raw.depth_steps as usize,
+        min_separation: raw.min_separation,
+        surface_spacing: raw.surface_spacing,
+        max_surface_points: (raw.max_surface_points > 0).then_some(raw.max_surface_points),
+    };
+    Ok((options, raw.seed))
+}
+
+fn c_demonstration_statistics(stats: &DemonstrationStats) -> gmc_demonstration_statistics {
+    gmc_demonstration_statistics {
+        struct_size: size_of::<gmc_demonstration_statistics>() as u32,
+        surface_points: stats.surface_points,
+        spacing: stats.spacing,
+        searched: stats.searched,
+        skipped: stats.skipped,
+        without_valid_grasp: stats.without_valid_grasp,
+        too_close: stats.too_close,
+        evaluations_valid: stats.evaluations.valid,
+        evaluations_collision: stats.evaluations.collision,
+        evaluations_no_contact: stats.evaluations.no_contact,
+        evaluations_no_force_closure: stats.evaluations.no_force_closure,
+        evaluations_unscored: stats.evaluations.unscored,
+        evaluations: stats.evaluations.total(),
+        exhausted: stats.exhausted,
+        elapsed_seconds: stats.elapsed.as_secs_f64(),
+        evaluating_seconds: stats.evaluating_time.as_secs_f64(),
+    }
 }

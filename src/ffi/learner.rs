@@ -17,7 +17,7 @@ use super::shared::SharedHandle;
 use super::sized_output::SizedOutput;
 use crate::learner::{
     Bias, Learner, LearnerAlgorithm, LearnerError, LearnerOptions, LearnerStats, Progress, RegionCovariances,
-    RunEnd, SketchOptions, WalkSteps,
+    RunEnd, SketchOptions, SketchProgress, WalkSteps,
 };
 use crate::pose::Pose;
 use crate::sampler::SamplerError;
@@ -108,12 +108,33 @@ pub struct gmc_learner_progress {
     pub samples_planned: u64,
     /// Distinct valid grasps learned so far.
     pub distinct_grasps: u64,
+    /// `GMC_LEARNER_PHASE_SKETCH` (in `gmc_learner_new_with_progress`, drawing the rough
+    /// sketch: only the `sketch_*` fields move), `GMC_LEARNER_PHASE_BURN_IN` or
+    /// `GMC_LEARNER_PHASE_SAMPLING` (in `gmc_learner_run`).
+    pub phase: u32,
+    /// Proposals kept in the sketch so far, of `sketch_size`; in a run, the sketch's points.
+    pub sketch_points: u64,
+    /// Proposals the sketch holds when full (`options.sketch_size`); 0 in a run.
+    pub sketch_size: u64,
+    /// Evaluations made for the sketch so far (the demonstrations' included), at most
+    /// `sketch_max_evaluations`; 0 in a run.
+    pub sketch_evaluations: u64,
+    /// `options.sketch_max_evaluations`; 0 in a run.
+    pub sketch_max_evaluations: u64,
 }
 
-/// The progress callback of `gmc_learner_run`: called with the caller's `user_data` after
-/// every iteration, on the calling thread; return 0 to go on, anything else to stop the run
+/// `gmc_learner_progress.phase`: drawing the rough sketch.
+pub const GMC_LEARNER_PHASE_SKETCH: u32 = 0;
+/// `gmc_learner_progress.phase`: a burn-in iteration.
+pub const GMC_LEARNER_PHASE_BURN_IN: u32 = 1;
+/// `gmc_learner_progress.phase`: a post-burn-in iteration.
+pub const GMC_LEARNER_PHASE_SAMPLING: u32 = 2;
+
+/// The progress callback of `gmc_learner_run` (after every iteration) and of
+/// `gmc_learner_new_with_progress` (after every proposal of the rough sketch): called with
+/// the caller's `user_data` on the calling thread; return 0 to go on, anything else to stop
 /// there (`GMC_STATUS_CANCELLED`). `progress` is valid during the call only. It must not call
-/// functions on the same learner, and C++ must not throw out of it.
+/// functions on the same learner or evaluator, and C++ must not throw out of it.
 pub type gmc_learner_progress_fn =
     Option<unsafe extern "C" fn(user_data: *mut c_void, progress: *const gmc_learner_progress) -> i32>;
 
@@ -178,7 +199,8 @@ pub struct gmc_learner_statistics {
     pub evaluations_unscored: u64,
     /// ... the evaluator failed.
     pub evaluations_failed: u64,
-    /// Seconds spent in `gmc_learner_new` (sketch excluded) and `gmc_learner_run`.
+    /// Seconds spent in `gmc_learner_new` (sketch excluded) and `gmc_learner_run`: at least
+    /// `evaluating_seconds`.
     pub elapsed_seconds: f64,
     /// Of those, seconds inside the evaluator.
     pub evaluating_seconds: f64,
@@ -196,6 +218,11 @@ pub struct gmc_learner_statistics {
     pub kernel_width: f64,
     /// ν in use (NAN for the random walk).
     pub proposal_scale: f64,
+    /// Every evaluation of the demonstrations and the chain: the sum of the `evaluations_*`
+    /// counts (each grasp evaluated once: the chain's start is a demonstration's evaluation).
+    pub evaluations: u64,
+    /// Of `sketch_seconds`, seconds inside the evaluator.
+    pub sketch_evaluating_seconds: f64,
 }
 
 /// The grasp learner (opaque): one chain on grasp poses over an evaluator. Made by
@@ -205,7 +232,8 @@ pub struct gmc_learner {
 }
 
 const FIRST_OPTIONS_SIZE: usize = size_of::<gmc_learner_options>();
-const FIRST_STATS_SIZE: usize = size_of::<gmc_learner_statistics>();
+/// The size of the first published `gmc_learner_statistics`, up to `proposal_scale`.
+const FIRST_STATS_SIZE: usize = std::mem::offset_of!(gmc_learner_statistics, evaluations);
 
 impl Default for gmc_learner_options {
     fn default() -> Self {
@@ -262,8 +290,11 @@ pub unsafe extern "C" fn gmc_learner_options_default(out: *mut gmc_learner_optio
 /// `GMC_STATUS_INVALID_ARGUMENT` (no demonstrations, a non-finite or non-unit pose — the
 /// message gives its index —, a struct_size below the first version's, an unknown
 /// `algorithm` or `bias`, an option out of its domain; the message names the field) before
-/// any evaluation, or with the evaluator's status when an evaluation fails
+/// any evaluation; with `GMC_STATUS_INVALID_ARGUMENT` too when every demonstration is an
+/// invalid grasp for the evaluator (the message gives how many were evaluated and their
+/// verdicts); or with the evaluator's status when an evaluation fails
 /// (`GMC_STATUS_CALLBACK_FAILED` for a callback evaluator). `*out` is written only on success.
+/// `gmc_learner_new_with_progress` without progress.
 ///
 /// # Safety
 /// `evaluator` is NULL or a live handle; `demonstrations` is NULL or valid for `count` poses;
@@ -276,6 +307,38 @@ pub unsafe extern "C" fn gmc_learner_new(
     demonstrations: *const gmc_pose,
     count: usize,
     options: *const gmc_learner_options,
+    out: *mut *mut gmc_learner,
+) -> gmc_status {
+    // SAFETY: per the contract, which is that of `gmc_learner_new_with_progress` without
+    // progress.
+    unsafe {
+        gmc_learner_new_with_progress(
+            evaluator,
+            demonstrations,
+            count,
+            options,
+            None,
+            std::ptr::null_mut(),
+            out,
+        )
+    }
+}
+
+/// `gmc_learner_new`, calling `progress(user_data, ...)` (NULL: none) after every proposal
+/// of the rough sketch it draws (phase `GMC_LEARNER_PHASE_SKETCH`). Returns
+/// `GMC_STATUS_CANCELLED` when `progress` returned nonzero; no learner is made then.
+///
+/// # Safety
+/// As `gmc_learner_new`; `progress` honours `gmc_learner_progress_fn`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_learner_new_with_progress(
+    evaluator: *const gmc_evaluator,
+    demonstrations: *const gmc_pose,
+    count: usize,
+    options: *const gmc_learner_options,
+    progress: gmc_learner_progress_fn,
+    user_data: *mut c_void,
     out: *mut *mut gmc_learner,
 ) -> gmc_status {
     ffi_guard!({
@@ -315,7 +378,26 @@ pub unsafe extern "C" fn gmc_learner_new(
         };
         // SAFETY: per the function's contract.
         let options = unsafe { learner_options(&raw, count) }?;
-        let learner = Learner::new(evaluator, &poses, &options, None).map_err(learner_error)?;
+        let mut stopped_with = 0;
+        let burn_in = options.burn_in as u64;
+        let learner = Learner::with_progress(evaluator, &poses, &options, None, |report| {
+            // SAFETY: the caller's contract for `progress`.
+            unsafe {
+                call_progress(
+                    progress,
+                    user_data,
+                    || c_sketch_progress(report, burn_in),
+                    &mut stopped_with,
+                )
+            }
+        })
+        .map_err(|error| match error {
+            LearnerError::Cancelled { .. } => FfiError {
+                status: gmc_status::Cancelled,
+                message: format!("the progress callback returned {stopped_with}: {error}"),
+            },
+            other => learner_error(other),
+        })?;
         let handle = handle::into_raw(gmc_learner {
             inner: Exclusive::new(learner),
         });
@@ -353,18 +435,17 @@ pub unsafe extern "C" fn gmc_learner_run(
         let handle = unsafe { handle::borrow_mut(l, "l") }?;
         handle.inner.with_mut("l", |learner| {
             let mut stopped_with = 0;
+            let sketch_points = learner.sketch().map_or(0, |s| s.points().len() as u64);
             let end = learner
                 .run(iterations, |report| {
-                    let Some(progress) = progress else {
-                        return ControlFlow::Continue(());
-                    };
-                    let report = c_progress(report);
-                    // SAFETY: the caller's contract for `progress`; `report` lives across the call.
-                    stopped_with = unsafe { progress(user_data, &report) };
-                    if stopped_with == 0 {
-                        ControlFlow::Continue(())
-                    } else {
-                        ControlFlow::Break(())
+                    // SAFETY: the caller's contract for `progress`.
+                    unsafe {
+                        call_progress(
+                            progress,
+                            user_data,
+                            || c_progress(report, sketch_points),
+                            &mut stopped_with,
+                        )
                     }
                 })
                 .map_err(learner_error)?;
@@ -510,7 +591,8 @@ pub unsafe extern "C" fn gmc_learner_free(l: *mut gmc_learner) {
     })
 }
 
-fn c_progress(progress: &Progress) -> gmc_learner_progress {
+/// The C progress of a run of a learner whose sketch holds `sketch_points`.
+fn c_progress(progress: &Progress, sketch_points: u64) -> gmc_learner_progress {
     gmc_learner_progress {
         struct_size: size_of::<gmc_learner_progress>() as u32,
         burn_in_done: progress.burn_in_done,
@@ -518,6 +600,56 @@ fn c_progress(progress: &Progress) -> gmc_learner_progress {
         samples_done: progress.samples_done,
         samples_planned: progress.samples_planned,
         distinct_grasps: progress.distinct_grasps,
+        phase: if progress.burn_in_done < progress.burn_in {
+            GMC_LEARNER_PHASE_BURN_IN
+        } else {
+            GMC_LEARNER_PHASE_SAMPLING
+        },
+        sketch_points,
+        sketch_size: 0,
+        sketch_evaluations: 0,
+        sketch_max_evaluations: 0,
+    }
+}
+
+/// The C progress of drawing the sketch of a learner with `burn_in` burn-in iterations.
+fn c_sketch_progress(progress: &SketchProgress, burn_in: u64) -> gmc_learner_progress {
+    gmc_learner_progress {
+        struct_size: size_of::<gmc_learner_progress>() as u32,
+        burn_in_done: 0,
+        burn_in,
+        samples_done: 0,
+        samples_planned: 0,
+        distinct_grasps: 0,
+        phase: GMC_LEARNER_PHASE_SKETCH,
+        sketch_points: progress.points as u64,
+        sketch_size: progress.size as u64,
+        sketch_evaluations: progress.evaluations,
+        sketch_max_evaluations: progress.max_evaluations as u64,
+    }
+}
+
+/// Calls the caller's `progress` (if any) with `report`, keeping its return value in
+/// `stopped_with`: `Break` when it asked to stop.
+///
+/// # Safety
+/// `progress` honours `gmc_learner_progress_fn` for `user_data`.
+unsafe fn call_progress(
+    progress: gmc_learner_progress_fn,
+    user_data: *mut c_void,
+    report: impl FnOnce() -> gmc_learner_progress,
+    stopped_with: &mut i32,
+) -> ControlFlow<()> {
+    let Some(progress) = progress else {
+        return ControlFlow::Continue(());
+    };
+    let report = report();
+    // SAFETY: the caller's contract for `progress`; `report` lives across the call.
+    *stopped_with = unsafe { progress(user_data, &report) };
+    if *stopped_with == 0 {
+        ControlFlow::Continue(())
+    } else {
+        ControlFlow::Break(())
     }
 }
 
@@ -540,7 +672,7 @@ fn c_stats(stats: &LearnerStats) -> gmc_learner_statistics {
         evaluations_no_force_closure: stats.evaluations.no_force_closure,
         evaluations_unscored: stats.evaluations.unscored,
         evaluations_failed: stats.evaluations.failed,
-        elapsed_seconds: stats.sampler.elapsed.as_secs_f64(),
+        elapsed_seconds: stats.elapsed.as_secs_f64(),
         evaluating_seconds: stats.evaluating_time.as_secs_f64(),
         valid_demonstrations: stats.valid_demonstrations,
         sketch_points: stats.sketch_points,
@@ -549,6 +681,8 @@ fn c_stats(stats: &LearnerStats) -> gmc_learner_statistics {
         sketch_seconds: stats.sketch_elapsed.as_secs_f64(),
         kernel_width: stats.kernel_width,
         proposal_scale: stats.scale,
+        evaluations: stats.evaluations.total(),
+        sketch_evaluating_seconds: stats.sketch_evaluating_time.as_secs_f64(),
     }
 }
 
@@ -654,6 +788,14 @@ fn learner_error(error: LearnerError) -> FfiError {
             error.reason,
         ),
         LearnerError::InvalidDemonstrations(reason) => FfiError::invalid_argument("demonstrations", reason),
+        LearnerError::NoValidDemonstration { .. } => FfiError {
+            status: gmc_status::InvalidArgument,
+            message: format!("argument `demonstrations`: {message}"),
+        },
+        LearnerError::Cancelled { .. } => FfiError {
+            status: gmc_status::Cancelled,
+            message,
+        },
         LearnerError::Evaluate { error, .. } => FfiError {
             message,
             ..evaluate_error(error)

@@ -34,6 +34,10 @@ pub enum gmc_status {
     CallbackFailed = 8,
     /// The caller's progress callback asked to stop; the work done so far is kept.
     Cancelled = 9,
+    /// The work ran to its end without finding all that was asked (`gmc_demonstrate`: fewer
+    /// demonstrations than `count`); what was found was written, and the message says why
+    /// the rest was not.
+    Incomplete = 10,
 }
 
 impl gmc_status {
@@ -50,6 +54,7 @@ impl gmc_status {
             gmc_status::NumericalError => b"numerical failure\0",
             gmc_status::CallbackFailed => b"callback failed\0",
             gmc_status::Cancelled => b"cancelled\0",
+            gmc_status::Incomplete => b"incomplete\0",
         }
     }
 
@@ -66,6 +71,7 @@ impl gmc_status {
             gmc_status::NumericalError,
             gmc_status::CallbackFailed,
             gmc_status::Cancelled,
+            gmc_status::Incomplete,
         ]
         .into_iter()
         .find(|status| *status as i32 == code)
@@ -96,8 +102,8 @@ mod tests {
         assert_eq!(text(0), "ok");
         assert_eq!(text(gmc_status::Panic as i32), "internal panic in graspmc");
         assert_eq!(text(-7), "unknown status");
-        let texts: std::collections::HashSet<_> = (0..10).map(text).collect();
-        assert_eq!(texts.len(), 10);
-        assert_eq!(text(10), "unknown status");
+        let texts: std::collections::HashSet<_> = (0..11).map(text).collect();
+        assert_eq!(texts.len(), 11);
+        assert_eq!(text(11), "unknown status");
     }
 }

@@ -3,47 +3,12 @@
 
 use std::cell::Cell;
 use std::sync::{Arc, Mutex, PoisonError};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use super::LearnerError;
-use crate::evaluate::{EvaluateError, GraspEvaluator, GraspStatus};
+use crate::evaluate::{EvaluateError, EvaluationCounts, EvaluationTally, GraspEvaluator, GraspStatus};
 use crate::pose::Pose;
-use crate::quality::GwsError;
 use crate::sampler::{LogDensity, Phase, TargetError};
-
-/// How many evaluations ended with each verdict.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct EvaluationCounts {
-    /// Valid grasps (ε > 0).
-    pub valid: u64,
-    /// The opened gripper collided with the object.
-    pub collision: u64,
-    /// Some finger closed without touching the object.
-    pub no_contact: u64,
-    /// Contacts without force closure (ε = 0).
-    pub no_force_closure: u64,
-    /// Contacts whose quality Qhull could not compute (a precision failure on a
-    /// near-degenerate contact set): taken as invalid grasps, so the run goes on.
-    pub unscored: u64,
-    /// Evaluations that failed (the run stopped there).
-    pub failed: u64,
-}
-
-impl EvaluationCounts {
-    /// Every evaluation counted.
-    pub fn total(&self) -> u64 {
-        self.valid + self.collision + self.no_contact + self.no_force_closure + self.unscored + self.failed
-    }
-
-    fn count(&mut self, status: GraspStatus) {
-        match status {
-            GraspStatus::Valid => self.valid += 1,
-            GraspStatus::Collision => self.collision += 1,
-            GraspStatus::NoContact => self.no_contact += 1,
-            GraspStatus::NoForceClosure => self.no_force_closure += 1,
-        }
-    }
-}
 
 /// The grasp quality as a log density over poses, with the evaluator's verdicts counted and
 /// the time spent in it measured. A grasp whose contacts Qhull cannot score (a precision
@@ -54,10 +19,18 @@ impl EvaluationCounts {
 /// kept for whoever reports the failure.
 pub struct GraspDensity {
     evaluator: Arc<dyn GraspEvaluator>,
-    counts: Cell<EvaluationCounts>,
-    evaluating: Cell<Duration>,
+    tally: Cell<EvaluationTally>,
     failure: FailureSlot,
     last: Cell<Option<(Pose, f64)>>,
+    known: Cell<Option<KnownEvaluation>>,
+}
+
+/// An evaluation made before, that the next request for its grasp is answered with.
+#[derive(Clone, Copy)]
+struct KnownEvaluation {
+    grasp: Pose,
+    log_density: f64,
+    quality: f64,
 }
 
 /// Where a [`GraspDensity`] leaves the evaluator error of its last failed evaluation; shared,
@@ -98,10 +71,10 @@ impl GraspDensity {
     pub fn new(evaluator: Arc<dyn GraspEvaluator>) -> Self {
         Self {
             evaluator,
-            counts: Cell::new(EvaluationCounts::default()),
-            evaluating: Cell::new(Duration::ZERO),
+            tally: Cell::new(EvaluationTally::default()),
             failure: FailureSlot::default(),
             last: Cell::new(None),
+            known: Cell::new(None),
         }
     }
 
@@ -112,12 +85,24 @@ impl GraspDensity {
 
     /// What the evaluations so far found.
     pub fn counts(&self) -> EvaluationCounts {
-        self.counts.get()
+        self.tally.get().counts
     }
 
     /// The time spent inside the evaluator so far.
     pub fn evaluating_time(&self) -> Duration {
-        self.evaluating.get()
+        self.tally.get().evaluating
+    }
+
+    /// Answers the next request for the log density of `grasp` with `log_density` (and the
+    /// quality `quality`) instead of evaluating it again: the learner evaluates every
+    /// demonstration before the sampler asks for its start, one of them, and each grasp is
+    /// evaluated once. Only the latest such answer is kept.
+    pub(crate) fn remember(&self, grasp: Pose, log_density: f64, quality: f64) {
+        self.known.set(Some(KnownEvaluation {
+            grasp,
+            log_density,
+            quality,
+        }));
     }
 
     /// The quality the last evaluation gave, if it was of `grasp` (bit for bit): the exact ε,
@@ -137,21 +122,18 @@ impl GraspDensity {
 
 impl LogDensity<Pose> for GraspDensity {
     fn log_density(&self, grasp: &Pose) -> Result<f64, TargetError> {
-        let started = Instant::now();
-        let evaluation = self.evaluator.evaluate(grasp).and_then(|evaluation| {
-            if evaluation.quality.is_infinite() {
-                Err(EvaluateError::CallbackInvalid(
-                    "returned an infinite quality".to_owned(),
-                ))
-            } else {
-                Ok(evaluation)
+        if let Some(known) = self.known.take() {
+            if known.grasp == *grasp {
+                self.last.set(Some((*grasp, known.quality)));
+                return Ok(known.log_density);
             }
-        });
-        self.evaluating.set(self.evaluating.get() + started.elapsed());
-        let mut counts = self.counts.get();
-        let result = match evaluation {
-            Ok(evaluation) => {
-                counts.count(evaluation.status);
+            self.known.set(Some(known));
+        }
+        let mut tally = self.tally.get();
+        let result = tally.evaluate(self.evaluator.as_ref(), grasp);
+        self.tally.set(tally);
+        match result {
+            Ok(Some(evaluation)) => {
                 self.last.set(Some((*grasp, evaluation.quality)));
                 Ok(if evaluation.status == GraspStatus::Valid {
                     evaluation.quality.ln()
@@ -159,19 +141,13 @@ impl LogDensity<Pose> for GraspDensity {
                     f64::NEG_INFINITY
                 })
             }
-            Err(EvaluateError::Quality(GwsError::Hull(_))) => {
-                counts.unscored += 1;
-                Ok(f64::NEG_INFINITY)
-            }
+            Ok(None) => Ok(f64::NEG_INFINITY),
             Err(error) => {
-                counts.failed += 1;
                 let reason = error.to_string();
                 self.failure.put(error);
                 Err(TargetError::Failed(reason))
             }
-        };
-        self.counts.set(counts);
-        result
+        }
     }
 }
 
@@ -179,6 +155,7 @@ impl LogDensity<Pose> for GraspDensity {
 mod tests {
     use super::*;
     use crate::evaluate::GraspEvaluation;
+    use crate::quality::GwsError;
     use nalgebra::Vector3;
 
     /// Scores poses by their x coordinate: Qhull "fails" below 0, the callback fails above 1.

@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use crate::evaluate::EvaluateError;
+use crate::evaluate::{EvaluateError, EvaluationCounts};
 use crate::sampler::{ParamError, Phase, SamplerError};
 
 /// An error of the [`Learner`](super::Learner) or of drawing a [`RoughSketch`](super::RoughSketch).
@@ -12,6 +12,18 @@ pub enum LearnerError {
     InvalidOption(ParamError),
     /// No demonstrations were given, or one is not a finite pose.
     InvalidDemonstrations(String),
+    /// Every demonstration is an invalid grasp for the evaluator: a chain has nowhere to
+    /// start.
+    NoValidDemonstration {
+        /// The verdicts of the demonstrations' evaluations, one each.
+        evaluations: EvaluationCounts,
+    },
+    /// The progress callback asked to stop while the rough sketch was drawn; nothing was
+    /// built.
+    Cancelled {
+        /// The verdicts of the evaluations made until then.
+        evaluations: EvaluationCounts,
+    },
     /// The evaluator failed (for example a caller's callback returned an error code). The
     /// learner keeps its chain and grasps so far and can be run on.
     Evaluate {
@@ -33,6 +45,15 @@ impl fmt::Display for LearnerError {
         match self {
             LearnerError::InvalidOption(error) => write!(f, "learner option {error}"),
             LearnerError::InvalidDemonstrations(reason) => write!(f, "demonstrations: {reason}"),
+            LearnerError::NoValidDemonstration { evaluations } => write!(
+                f,
+                "demonstrations: none of the {} is a valid grasp for the evaluator ({evaluations}); \
+                 a learner starts from a valid one",
+                evaluations.total()
+            ),
+            LearnerError::Cancelled { evaluations } => {
+                write!(f, "cancelled while drawing the rough sketch, after {evaluations}")
+            }
             LearnerError::Evaluate {
                 phase,
                 iteration,

@@ -1,21 +1,21 @@
-//! The grasp learner (DESIGN §4, "The learner"): a chain on grasp poses whose target is the
-//! grasp quality, started at a demonstration, with Kameleon (or random-walk) local moves and
-//! darts between regions around the demonstrations.
+//! The grasp learner: a chain on grasp poses whose target is the grasp quality, started at a
+//! demonstration, with Kameleon (or random-walk) local moves and darts between regions around
+//! the demonstrations.
 
 use std::ops::ControlFlow;
 use std::sync::Arc;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use nalgebra::{DMatrix, Vector3};
 
 use super::density::FailureSlot;
 use super::grasps::GraspSet;
-use super::sketch::check_demonstrations;
+use super::sketch::{SketchProgress, check_demonstrations, refuse_all_invalid};
 use super::{
-    EvaluationCounts, GraspDensity, LearnedGrasp, LearnerAlgorithm, LearnerError, LearnerOptions,
-    RegionCovariances, RoughSketch, WalkSteps, position_hull_area,
+    GraspDensity, LearnedGrasp, LearnerAlgorithm, LearnerError, LearnerOptions, RegionCovariances,
+    RoughSketch, WalkSteps, position_hull_area,
 };
-use crate::evaluate::GraspEvaluator;
+use crate::evaluate::{EvaluationCounts, GraspEvaluator};
 use crate::kernel::Kernel;
 use crate::pose::Pose;
 use crate::sampler::{
@@ -58,15 +58,22 @@ pub enum RunEnd {
 }
 
 /// What a learner did and found.
+///
+/// Each evaluation is counted once: the demonstrations' and the chain's in
+/// [`LearnerStats::evaluations`] (the chain starts at a demonstration without evaluating it
+/// again), the sketch's in [`LearnerStats::sketch_evaluations`]. Times add up the same way:
+/// [`LearnerStats::evaluating_time`] is part of [`LearnerStats::elapsed`], and the sketch's
+/// evaluating time part of [`LearnerStats::sketch_elapsed`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LearnerStats {
     /// Moves, acceptance counts, target evaluations and time of the chain (the demonstrations'
-    /// evaluations not included).
+    /// evaluations not included; its start, a demonstration, counted as a target evaluation).
     pub sampler: SamplerStats,
     /// Verdicts of the demonstrations' evaluations and the chain's.
     pub evaluations: EvaluationCounts,
-    /// Time spent inside the evaluator by those evaluations; the rest of
-    /// [`SamplerStats::elapsed`] is the learner's own work.
+    /// Time spent building the learner (the sketch it drew excluded) and running it.
+    pub elapsed: Duration,
+    /// Of [`LearnerStats::elapsed`], the time inside the evaluator.
     pub evaluating_time: Duration,
     /// Demonstrations that are valid grasps for the evaluator.
     pub valid_demonstrations: u64,
@@ -78,6 +85,8 @@ pub struct LearnerStats {
     pub sketch_evaluations: EvaluationCounts,
     /// Time spent drawing the sketch (zero when it was given).
     pub sketch_elapsed: Duration,
+    /// Of [`LearnerStats::sketch_elapsed`], the time inside the evaluator.
+    pub sketch_evaluating_time: Duration,
     /// Distinct valid states of the post-burn-in chain: the learned grasps.
     pub distinct_grasps: u64,
     /// The area (m²) of the convex hull of the learned grasps' positions.
@@ -104,6 +113,7 @@ pub struct Learner {
     valid_demonstrations: u64,
     sketch: Option<RoughSketch>,
     sketch_drawn: bool,
+    elapsed: Duration,
     current: ChainSample,
     chain: Vec<ChainSample>,
     grasps: GraspSet,
@@ -132,14 +142,30 @@ impl Learner {
     ///
     /// # Errors
     /// [`LearnerError::InvalidOption`] or [`LearnerError::InvalidDemonstrations`] before any
-    /// evaluation; [`LearnerError::Evaluate`] when evaluating the demonstrations or drawing the
-    /// sketch fails.
+    /// evaluation; [`LearnerError::NoValidDemonstration`] when every demonstration is an
+    /// invalid grasp for the evaluator; [`LearnerError::Evaluate`] when evaluating the
+    /// demonstrations or drawing the sketch fails.
     pub fn new(
         evaluator: Arc<dyn GraspEvaluator>,
         demonstrations: &[Pose],
         options: &LearnerOptions,
         sketch: Option<RoughSketch>,
     ) -> Result<Self, LearnerError> {
+        Self::with_progress(evaluator, demonstrations, options, sketch, |_| {
+            ControlFlow::Continue(())
+        })
+    }
+
+    /// [`Learner::new`], calling `progress` after every proposal of the sketch it draws;
+    /// `ControlFlow::Break` stops the drawing with [`LearnerError::Cancelled`].
+    pub fn with_progress(
+        evaluator: Arc<dyn GraspEvaluator>,
+        demonstrations: &[Pose],
+        options: &LearnerOptions,
+        sketch: Option<RoughSketch>,
+        progress: impl FnMut(&SketchProgress) -> ControlFlow<()>,
+    ) -> Result<Self, LearnerError> {
+        let started = Instant::now();
         check_demonstrations(demonstrations)?;
         options.check(demonstrations.len())?;
         let local = local_algorithm(options)?;
@@ -147,25 +173,35 @@ impl Learner {
         let failure = density.failure().clone();
         let evaluated = demonstrations
             .iter()
-            .map(|demonstration| ChainState::at(*demonstration, &density))
+            .map(|demonstration| {
+                let state = ChainState::at(*demonstration, &density)?;
+                let quality = density.last_quality(demonstration).unwrap_or(0.0);
+                Ok((state, quality))
+            })
             .collect::<Result<Vec<_>, _>>()
             .map_err(|error| failure.learner_error(&error, Some(Phase::Start), 0))?;
-        let start = evaluated
-            .iter()
-            .fold(&evaluated[0], |best, state| {
-                if state.log_density > best.log_density {
-                    state
-                } else {
-                    best
-                }
-            })
-            .point;
+        let (states, qualities): (Vec<ChainState<Pose>>, Vec<f64>) = evaluated.into_iter().unzip();
+        refuse_all_invalid(&states, density.counts())?;
+        let best = (0..states.len()).fold(0, |best, index| {
+            if states[index].log_density > states[best].log_density {
+                index
+            } else {
+                best
+            }
+        });
+        let start = states[best].point;
+        density.remember(start, states[best].log_density, qualities[best]);
 
         let (sketch, sketch_drawn) = match (&local, sketch) {
             (LocalAlgorithm::RandomWalk(_), _) => (None, false),
             (LocalAlgorithm::Kameleon { .. }, Some(sketch)) => (Some(sketch), false),
             (LocalAlgorithm::Kameleon { .. }, None) => (
-                Some(RoughSketch::build(evaluator, demonstrations, &options.sketch)?),
+                Some(RoughSketch::build_with_progress(
+                    evaluator,
+                    demonstrations,
+                    &options.sketch,
+                    progress,
+                )?),
                 true,
             ),
         };
@@ -200,14 +236,19 @@ impl Learner {
             } => failure.learner_error(&error, Some(Phase::Start), 0),
             other => LearnerError::Sampler(other),
         })?;
+        let sketch_elapsed = sketch
+            .as_ref()
+            .filter(|_| sketch_drawn)
+            .map_or(Duration::ZERO, RoughSketch::elapsed);
         Ok(Self {
             current: current_sample(&sampler, None),
             sampler,
             failure,
             burn_in: options.burn_in as u64,
-            valid_demonstrations: evaluated.iter().filter(|s| s.log_density.is_finite()).count() as u64,
+            valid_demonstrations: states.iter().filter(|s| s.log_density.is_finite()).count() as u64,
             sketch,
             sketch_drawn,
+            elapsed: started.elapsed().saturating_sub(sketch_elapsed),
             chain: Vec::new(),
             grasps: GraspSet::default(),
         })
@@ -221,6 +262,17 @@ impl Learner {
     /// numerical failure. Either way the chain and grasps so far stand, and the learner can be
     /// run on from the state before the failing iteration.
     pub fn run(
+        &mut self,
+        iterations: usize,
+        progress: impl FnMut(&Progress) -> ControlFlow<()>,
+    ) -> Result<RunEnd, LearnerError> {
+        let started = Instant::now();
+        let ran = self.run_untimed(iterations, progress);
+        self.elapsed += started.elapsed();
+        ran
+    }
+
+    fn run_untimed(
         &mut self,
         iterations: usize,
         mut progress: impl FnMut(&Progress) -> ControlFlow<()>,
@@ -281,12 +333,14 @@ impl Learner {
         LearnerStats {
             sampler: *self.sampler.stats(),
             evaluations: density.counts(),
+            elapsed: self.elapsed,
             evaluating_time: density.evaluating_time(),
             valid_demonstrations: self.valid_demonstrations,
             sketch_points: self.sketch.as_ref().map_or(0, |s| s.points().len() as u64),
             sketch_valid: self.sketch.as_ref().map_or(0, |s| s.valid_count() as u64),
             sketch_evaluations: drawn.map_or_else(EvaluationCounts::default, RoughSketch::evaluations),
             sketch_elapsed: drawn.map_or(Duration::ZERO, RoughSketch::elapsed),
+            sketch_evaluating_time: drawn.map_or(Duration::ZERO, RoughSketch::evaluating_time),
             distinct_grasps: self.grasps().len() as u64,
             grasp_spread: position_hull_area(&positions),
             kernel_width: kameleon.map_or(f64::NAN, |k| k.kernel().width()),

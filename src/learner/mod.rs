@@ -6,12 +6,13 @@ mod options;
 mod sketch;
 mod spread;
 
-pub use density::{EvaluationCounts, GraspDensity};
+pub use crate::evaluate::EvaluationCounts;
+pub use density::GraspDensity;
 pub use error::LearnerError;
 pub use grasp_learner::{ChainSample, Learner, LearnerStats, Progress, RunEnd};
 pub use grasps::LearnedGrasp;
 pub use options::{
     Bias, DEFAULT_ITERATIONS, LearnerAlgorithm, LearnerOptions, RegionCovariances, SketchOptions, WalkSteps,
 };
-pub use sketch::RoughSketch;
+pub use sketch::{RoughSketch, SketchProgress};
 pub use spread::position_hull_area;

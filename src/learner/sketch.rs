@@ -1,7 +1,8 @@
-//! The rough sketch (DESIGN §4): random-walk proposals around the demonstrations that seed
-//! the Kameleon subsample, at one of three bias levels.
+//! The rough sketch: random-walk proposals around the demonstrations that seed the Kameleon
+//! subsample, at one of three bias levels.
 
 use std::collections::HashSet;
+use std::ops::ControlFlow;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -9,8 +10,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::grasps::pose_key;
-use super::{Bias, EvaluationCounts, GraspDensity, LearnerError, SketchOptions, WalkSteps};
-use crate::evaluate::GraspEvaluator;
+use super::{Bias, GraspDensity, LearnerError, SketchOptions, WalkSteps};
+use crate::evaluate::{EvaluationCounts, GraspEvaluator};
 use crate::pose::Pose;
 use crate::sampler::{ChainState, TargetError, random_walk};
 use crate::space::{PoseSpace, StateSpace};
@@ -32,6 +33,22 @@ pub struct RoughSketch {
     walk_valid: Vec<Pose>,
     evaluations: EvaluationCounts,
     elapsed: Duration,
+    evaluating: Duration,
+}
+
+/// Where the drawing of a rough sketch is, given to the progress callback after every
+/// proposal.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SketchProgress {
+    /// Proposals kept in the sketch so far, of [`SketchProgress::size`].
+    pub points: usize,
+    /// Proposals the sketch holds when full ([`SketchOptions::size`]).
+    pub size: usize,
+    /// Evaluations made so far (the demonstrations' included), of at most
+    /// [`SketchProgress::max_evaluations`].
+    pub evaluations: u64,
+    /// [`SketchOptions::max_evaluations`].
+    pub max_evaluations: usize,
 }
 
 impl RoughSketch {
@@ -44,11 +61,23 @@ impl RoughSketch {
     ///
     /// # Errors
     /// [`LearnerError::InvalidOption`] and [`LearnerError::InvalidDemonstrations`] before any
-    /// evaluation; [`LearnerError::Evaluate`] when the evaluator fails.
+    /// evaluation; [`LearnerError::NoValidDemonstration`] when every demonstration is an
+    /// invalid grasp; [`LearnerError::Evaluate`] when the evaluator fails.
     pub fn build(
         evaluator: Arc<dyn GraspEvaluator>,
         demonstrations: &[Pose],
         options: &SketchOptions,
+    ) -> Result<Self, LearnerError> {
+        Self::build_with_progress(evaluator, demonstrations, options, |_| ControlFlow::Continue(()))
+    }
+
+    /// [`RoughSketch::build`], calling `progress` after every proposal; `ControlFlow::Break`
+    /// stops the drawing with [`LearnerError::Cancelled`].
+    pub fn build_with_progress(
+        evaluator: Arc<dyn GraspEvaluator>,
+        demonstrations: &[Pose],
+        options: &SketchOptions,
+        mut progress: impl FnMut(&SketchProgress) -> ControlFlow<()>,
     ) -> Result<Self, LearnerError> {
         let started = Instant::now();
         options.check()?;
@@ -61,6 +90,7 @@ impl RoughSketch {
             .map(|demonstration| random_walk::init(*demonstration, &density))
             .collect::<Result<Vec<ChainState<Pose>>, _>>()
             .map_err(failed)?;
+        refuse_all_invalid(&chains, density.counts())?;
 
         let wanted_valid = if options.bias == Bias::Strong {
             options.strong_valid
@@ -95,6 +125,17 @@ impl RoughSketch {
             } else if invalid.len() < wanted_invalid {
                 invalid.push(proposal.point);
             }
+            let report = SketchProgress {
+                points: valid.len() + invalid.len(),
+                size: options.size,
+                evaluations: density.counts().total(),
+                max_evaluations: options.max_evaluations,
+            };
+            if progress(&report).is_break() {
+                return Err(LearnerError::Cancelled {
+                    evaluations: density.counts(),
+                });
+            }
         }
         if options.bias == Bias::Weak {
             valid.extend_from_slice(demonstrations);
@@ -109,6 +150,7 @@ impl RoughSketch {
             walk_valid,
             evaluations: density.counts(),
             elapsed: started.elapsed(),
+            evaluating: density.evaluating_time(),
         })
     }
 
@@ -152,6 +194,24 @@ impl RoughSketch {
     /// The time it took to draw.
     pub fn elapsed(&self) -> Duration {
         self.elapsed
+    }
+
+    /// Of [`RoughSketch::elapsed`], the time spent inside the evaluator.
+    pub fn evaluating_time(&self) -> Duration {
+        self.evaluating
+    }
+}
+
+/// Refuses demonstrations that are all invalid grasps (`states`, evaluated with the verdicts
+/// `evaluations`): a chain cannot start from them.
+pub(crate) fn refuse_all_invalid(
+    states: &[ChainState<Pose>],
+    evaluations: EvaluationCounts,
+) -> Result<(), LearnerError> {
+    if states.iter().any(|state| state.log_density.is_finite()) {
+        Ok(())
+    } else {
+        Err(LearnerError::NoValidDemonstration { evaluations })
     }
 }
 

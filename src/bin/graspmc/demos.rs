@@ -12,8 +12,9 @@ use crate::pose_csv::{POSE_COLUMNS, pose_fields};
 use crate::scene::{GripperArgs, ObjectArgs, evaluator};
 use crate::seeds::derive_seed;
 
-/// Make demonstrations: from random surface points, the best valid grasp over a grid of
-/// approach directions, rolls and depths (the paper's simulated demonstrations)
+/// Make demonstrations: from surface points spread over the object, the best valid grasp over a
+/// grid of approach directions, rolls and depths (the paper's simulated demonstrations),
+/// searching on until enough are found or the surface is exhausted
 #[derive(Args, Debug)]
 pub struct DemosArgs {
     #[command(flatten)]
@@ -42,15 +43,16 @@ pub fn run(args: &DemosArgs) -> CliResult<()> {
     let gripper = args.gripper.load()?;
     let object = args.object.load()?;
     let evaluator = evaluator(&gripper, &object)?;
-    let spinner = crate::progress::spinner("demonstrating");
+    let bar = crate::progress::bar(0, "demonstrating");
     let demonstrations = make_demonstrations(
         evaluator.as_ref(),
         &object.object,
         &object.label,
         args.count as usize,
         demonstration_seed(args.seed),
+        |progress| crate::progress::show_demonstrations(&bar, progress),
     );
-    spinner.finish_and_clear();
+    bar.finish_and_clear();
     let demonstrations = demonstrations?;
     let mut header: Vec<&str> = POSE_COLUMNS.to_vec();
     header.extend(["quality", "surface_x", "surface_y", "surface_z"]);

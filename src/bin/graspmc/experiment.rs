@@ -273,6 +273,7 @@ fn study(
                 name,
                 args.demo_count as usize,
                 derive_seed(seed, &[object_index(name), 0]),
+                |_| ControlFlow::Continue(()),
             )?;
             let studied = StudiedObject {
                 name,

@@ -84,15 +84,16 @@ pub fn run(args: &LearnArgs) -> CliResult<()> {
     let demonstrations: Vec<Pose> = match &args.demos {
         Some(path) => read_poses(path)?,
         None => {
-            let spinner = crate::progress::spinner("demonstrating");
+            let bar = crate::progress::bar(0, "demonstrating");
             let made = make_demonstrations(
                 evaluator.as_ref(),
                 &object.object,
                 &object.label,
                 args.demo_count as usize,
                 demonstration_seed(args.seed),
+                |progress| crate::progress::show_demonstrations(&bar, progress),
             );
-            spinner.finish_and_clear();
+            bar.finish_and_clear();
             made?.iter().map(|d| d.pose).collect()
         }
     };
@@ -107,14 +108,15 @@ pub fn run(args: &LearnArgs) -> CliResult<()> {
             derive_seed(args.seed, &[1]),
         )
     };
-    let spinner = crate::progress::spinner("drawing the rough sketch");
-    let learner = Learner::new(
+    let bar = crate::progress::bar(options.sketch.size as u64, "rough sketch");
+    let learner = Learner::with_progress(
         Arc::clone(&evaluator) as Arc<dyn GraspEvaluator>,
         &demonstrations,
         &options,
         None,
+        |progress| crate::progress::show_sketch(&bar, progress),
     );
-    spinner.finish_and_clear();
+    bar.finish_and_clear();
     let mut learner = learner.map_err(|e| learner_error(e, &object.label))?;
     let bar = crate::progress::bar((args.burn_in + args.iterations) as u64, "learning");
     let ran = learner.run(args.iterations, |progress| {
@@ -218,7 +220,7 @@ fn stats_json(stats: &LearnerStats, timings: bool) -> Value {
     });
     if timings {
         value["sketch_seconds"] = json!(stats.sketch_elapsed.as_secs_f64());
-        value["chain_seconds"] = json!(stats.sampler.elapsed.as_secs_f64());
+        value["chain_seconds"] = json!(stats.elapsed.as_secs_f64());
         value["evaluating_seconds"] = json!(stats.evaluating_time.as_secs_f64());
     }
     value
@@ -250,7 +252,7 @@ fn print_summary(object: &str, args: &LearnArgs, stats: &LearnerStats) {
     println!(
         "  {} evaluations in {:.2} s (sketch: {} evaluations in {:.2} s)",
         stats.evaluations.total(),
-        stats.sampler.elapsed.as_secs_f64(),
+        stats.elapsed.as_secs_f64(),
         stats.sketch_evaluations.total(),
         stats.sketch_elapsed.as_secs_f64()
     );

@@ -1,8 +1,13 @@
 //! What the learning commands share: the method and bias arguments, the learner options they
 //! make, the demonstrations, and the names of grasp verdicts.
 
+use std::ops::ControlFlow;
+
 use clap::ValueEnum;
-use graspmc::evaluate::{Demonstration, DemonstrationOptions, GraspEvaluator, GraspStatus, demonstrate};
+use graspmc::evaluate::{
+    Demonstration, DemonstrationOptions, DemonstrationProgress, GraspEvaluator, GraspStatus,
+    demonstrate_with_progress,
+};
 use graspmc::learner::{Bias, LearnerOptions};
 use graspmc::object::GraspObject;
 use rand::SeedableRng;
@@ -73,21 +78,30 @@ pub fn learner_options(
     options
 }
 
-/// `count` demonstrations of `object` made with `evaluator` ([`demonstrate`] with
-/// [`DemonstrationOptions::default`] otherwise) from `seed`.
+/// `count` demonstrations of `object` made with `evaluator` ([`demonstrate_with_progress`]
+/// with [`DemonstrationOptions::default`] otherwise) from `seed`, telling `progress` how the
+/// search goes.
 pub fn make_demonstrations(
     evaluator: &dyn GraspEvaluator,
     object: &GraspObject,
     object_label: &str,
     count: usize,
     seed: u64,
+    progress: impl FnMut(&DemonstrationProgress) -> ControlFlow<()>,
 ) -> CliResult<Vec<Demonstration>> {
     let options = DemonstrationOptions {
         count,
         ..DemonstrationOptions::default()
     };
-    demonstrate(evaluator, object, &options, &mut ChaCha8Rng::seed_from_u64(seed))
-        .map_err(|error| CliError::failure(format!("demonstrations on {object_label}: {error}")))
+    demonstrate_with_progress(
+        evaluator,
+        object,
+        &options,
+        &mut ChaCha8Rng::seed_from_u64(seed),
+        progress,
+    )
+    .map(|outcome| outcome.demonstrations)
+    .map_err(|error| CliError::failure(format!("demonstrations on {object_label}: {error}")))
 }
 
 /// `valid`, `collision`, `no_contact` or `no_force_closure`.

@@ -1,8 +1,10 @@
 //! Progress bars on standard error; hidden when it is not a terminal (indicatif's rule), so
 //! redirected output and tests see none.
 
-use std::time::Duration;
+use std::ops::ControlFlow;
 
+use graspmc::evaluate::DemonstrationProgress;
+use graspmc::learner::SketchProgress;
 use indicatif::{ProgressBar, ProgressStyle};
 
 /// A bar of `length` steps labelled `label`.
@@ -17,13 +19,17 @@ pub fn bar(length: u64, label: &str) -> ProgressBar {
     bar
 }
 
-/// A spinner for work of unknown length, labelled `label`.
-pub fn spinner(label: &str) -> ProgressBar {
-    let spinner = ProgressBar::new_spinner();
-    spinner.set_style(
-        ProgressStyle::with_template("{spinner} {msg} {elapsed_precise}").expect("the template is valid"),
-    );
-    spinner.set_message(label.to_owned());
-    spinner.enable_steady_tick(Duration::from_millis(120));
-    spinner
+/// Shows a demonstration search on `bar`: surface points gone through, demonstrations found.
+pub fn show_demonstrations(bar: &ProgressBar, progress: &DemonstrationProgress) -> ControlFlow<()> {
+    bar.set_length(progress.surface_points as u64);
+    bar.set_position(progress.surface_points_done as u64);
+    bar.set_message(format!("demos {}/{}", progress.found, progress.count));
+    ControlFlow::Continue(())
+}
+
+/// Shows the drawing of a rough sketch on `bar`: proposals kept of the sketch's size.
+pub fn show_sketch(bar: &ProgressBar, progress: &SketchProgress) -> ControlFlow<()> {
+    bar.set_length(progress.size as u64);
+    bar.set_position(progress.points as u64);
+    ControlFlow::Continue(())
 }
