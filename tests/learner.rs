@@ -12,7 +12,7 @@ use graspmc::evaluate::{
 };
 use graspmc::learner::{
     Bias, Learner, LearnerAlgorithm, LearnerError, LearnerOptions, RegionCovariances, RoughSketch, RunEnd,
-    SketchOptions,
+    SketchOptions, SketchProgress,
 };
 use graspmc::object::{GraspObject, ObjectOptions};
 use graspmc::pose::Pose;
@@ -338,6 +338,143 @@ fn bad_options_and_demonstrations_are_refused_by_name_before_any_evaluation() {
         let message = refused(options, &demos);
         assert!(message.contains(name), "{name}: {message}");
     }
+}
+
+/// The handle evaluator with a count of its calls.
+fn counted_handle_evaluator() -> (Arc<dyn GraspEvaluator>, Arc<AtomicU64>) {
+    let calls = Arc::new(AtomicU64::new(0));
+    let counter = calls.clone();
+    let evaluator = Arc::new(QualityCallbackEvaluator::new(move |grasp: &Pose| {
+        counter.fetch_add(1, Ordering::SeqCst);
+        Ok(handle_quality(grasp))
+    }));
+    (evaluator, calls)
+}
+
+#[test]
+fn every_evaluation_is_counted_once_and_the_times_add_up() {
+    for algorithm in [LearnerAlgorithm::Kameleon, LearnerAlgorithm::RandomWalk] {
+        let (evaluator, calls) = counted_handle_evaluator();
+        let options = LearnerOptions {
+            algorithm,
+            ..options(4)
+        };
+        let mut learner = Learner::new(evaluator, &demonstrations(), &options, None).unwrap();
+        learner.run(150, |_| ControlFlow::Continue(())).unwrap();
+        learner.run(50, |_| ControlFlow::Continue(())).unwrap();
+        let stats = learner.stats();
+        let counts = stats.evaluations;
+        assert_eq!(
+            counts.valid
+                + counts.collision
+                + counts.no_contact
+                + counts.no_force_closure
+                + counts.unscored
+                + counts.failed,
+            counts.total()
+        );
+        assert_eq!(
+            calls.load(Ordering::SeqCst),
+            counts.total() + stats.sketch_evaluations.total(),
+            "{algorithm:?}"
+        );
+        // The chain's start is a demonstration, evaluated once, before the chain.
+        assert_eq!(
+            counts.total(),
+            demonstrations().len() as u64 + stats.sampler.target_evaluations - 1
+        );
+        assert!(stats.evaluating_time <= stats.elapsed, "{stats:?}");
+        assert!(stats.sampler.elapsed <= stats.elapsed, "{stats:?}");
+        assert!(stats.sketch_evaluating_time <= stats.sketch_elapsed, "{stats:?}");
+        assert_eq!(
+            stats.sketch_evaluations.total() > 0,
+            algorithm == LearnerAlgorithm::Kameleon
+        );
+    }
+}
+
+#[test]
+fn demonstrations_that_are_all_invalid_are_refused_with_their_verdicts() {
+    let (evaluator, calls) = counted_handle_evaluator();
+    let far = |dx: f64| Pose::from_translation(Vector3::new(1.0 + dx, 0.0, 0.0));
+    let invalid = [far(0.0), far(0.1), far(0.2)];
+    for algorithm in [LearnerAlgorithm::Kameleon, LearnerAlgorithm::RandomWalk] {
+        let options = LearnerOptions {
+            algorithm,
+            ..options(1)
+        };
+        let Err(error) = Learner::new(evaluator.clone(), &invalid, &options, None) else {
+            panic!("a learner from invalid demonstrations was made")
+        };
+        let message = error.to_string();
+        let LearnerError::NoValidDemonstration { evaluations } = error else {
+            panic!("{message}")
+        };
+        assert_eq!((evaluations.total(), evaluations.no_force_closure), (3, 3));
+        assert!(
+            message.contains("none of the 3") && message.contains("3 no force closure"),
+            "{message}"
+        );
+    }
+    // Evaluated once each, nothing more: no sketch was drawn.
+    assert_eq!(calls.load(Ordering::SeqCst), 6);
+    let error = RoughSketch::build(evaluator.clone(), &invalid, &options(1).sketch).unwrap_err();
+    assert!(
+        matches!(error, LearnerError::NoValidDemonstration { .. }),
+        "{error}"
+    );
+    // One valid demonstration is enough.
+    let mut some_valid = invalid.to_vec();
+    some_valid.push(demonstrations()[0]);
+    let learner = Learner::new(evaluator, &some_valid, &options(1), None).unwrap();
+    assert_eq!(learner.stats().valid_demonstrations, 1);
+}
+
+#[test]
+fn drawing_the_sketch_reports_progress_and_can_be_cancelled() {
+    let (evaluator, calls) = counted_handle_evaluator();
+    let mut reports: Vec<SketchProgress> = Vec::new();
+    let learner = Learner::with_progress(
+        evaluator.clone(),
+        &demonstrations(),
+        &options(2),
+        None,
+        |progress| {
+            reports.push(*progress);
+            ControlFlow::Continue(())
+        },
+    )
+    .unwrap();
+    let sketch = learner.sketch().unwrap();
+    let last = reports.last().unwrap();
+    assert_eq!((last.points, last.size), (sketch.points().len(), 300));
+    assert_eq!(last.evaluations, sketch.evaluations().total());
+    assert_eq!(last.max_evaluations, options(2).sketch.max_evaluations);
+    assert!(
+        reports
+            .windows(2)
+            .all(|pair| pair[1].evaluations == pair[0].evaluations + 1)
+    );
+    // Cancelled after 50 proposals: an error, and no evaluation after.
+    calls.store(0, Ordering::SeqCst);
+    let mut seen = 0;
+    let error = Learner::with_progress(evaluator, &demonstrations(), &options(2), None, |_| {
+        seen += 1;
+        if seen == 50 {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    })
+    .err()
+    .expect("cancelled");
+    let LearnerError::Cancelled { evaluations } = error else {
+        panic!("{error}")
+    };
+    let demos = demonstrations().len() as u64;
+    // The learner's evaluations of the demonstrations, then the sketch's own and 50 proposals.
+    assert_eq!(evaluations.total(), demos + 50);
+    assert_eq!(calls.load(Ordering::SeqCst), 2 * demos + 50);
 }
 
 #[test]
