@@ -533,12 +533,16 @@ static gmc_status contact_callback_with_params(const void *input, void *context)
   gmc_evaluator_free(evaluator);
   return status;
 }
+/* The options were accepted when the search ran: INCOMPLETE (its one surface point gave no
+ * demonstration) counts as accepted. */
 static gmc_status demonstrate_with_options(const void *input, void *context) {
   gmc_demonstration demonstrations[2];
   size_t count = 0;
+  gmc_status status;
   (void)context;
-  return gmc_demonstrate(builtin_evaluator, object, (const gmc_demonstration_options *)input, demonstrations, 2,
-                         &count);
+  status = gmc_demonstrate(builtin_evaluator, object, (const gmc_demonstration_options *)input, demonstrations, 2,
+                           &count);
+  return status == GMC_STATUS_INCOMPLETE ? GMC_STATUS_OK : status;
 }
 
 static int32_t no_contacts(void *user_data, const gmc_contact_query *query, gmc_contact_result *out) {
@@ -604,8 +608,12 @@ static void bad_evaluator_input(void) {
   CHECK_NON_FINITE_FIELD(&demonstrate, gmc_demonstration_options, min_depth, "min_depth");
   CHECK_NON_FINITE_FIELD(&demonstrate, gmc_demonstration_options, max_depth, "max_depth");
   CHECK_NON_FINITE_FIELD(&demonstrate, gmc_demonstration_options, min_separation, "min_separation");
-  check_size(&demonstrate, offsetof(gmc_demonstration_options, count), SIZE_MAX, GMC_STATUS_OK, "");
-  check_size(&demonstrate, offsetof(gmc_demonstration_options, count), (size_t)1 << 40, GMC_STATUS_OK, "");
+  CHECK_NON_FINITE_FIELD(&demonstrate, gmc_demonstration_options, surface_spacing, "surface_spacing");
+  /* More demonstrations asked for than `out` holds (2) is refused before any evaluation. */
+  check_size(&demonstrate, offsetof(gmc_demonstration_options, count), SIZE_MAX, GMC_STATUS_BUFFER_TOO_SMALL, "out");
+  check_size(&demonstrate, offsetof(gmc_demonstration_options, count), (size_t)1 << 40, GMC_STATUS_BUFFER_TOO_SMALL,
+             "out");
+  check_size(&demonstrate, offsetof(gmc_demonstration_options, count), 0, GMC_STATUS_INVALID_ARGUMENT, "count");
   check_u32(&demonstrate, offsetof(gmc_demonstration_options, rolls), 0, GMC_STATUS_INVALID_ARGUMENT, "rolls");
   check_u32(&demonstrate, offsetof(gmc_demonstration_options, rolls), UINT32_MAX, GMC_STATUS_INVALID_ARGUMENT,
             "rolls");

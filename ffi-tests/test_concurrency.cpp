@@ -89,22 +89,26 @@ void on_threads(unsigned count, Body body) {
   gmc_check_failures += static_cast<int>(failures.load());
 }
 
+// Valid grasps of the bundled gripper on the plate's rim (made by the search of `graspmc
+// demos --object plate --count 3`, which takes seconds, too long for valgrind).
+std::vector<graspmc::Pose> plate_rim_demonstrations() {
+  return {{{-0.13349979260472392, 0.054976137742762624, 0.01880034636556274},
+           {0.474400159432653, -0.6015816501235927, 0.43357640122027175, -0.47440015943265323}},
+          {{0.11995803537569841, -0.07915985539878864, 0.016255595599533712},
+           {0.4984117756671815, -0.4944516031696612, -0.5086148010779143, 0.4984117756671815}},
+          {{-0.11322698412962848, -0.08864447123651377, 0.015952865744256604},
+           {0.5068828380320585, 0.45751804974566507, 0.5261338338997551, 0.5068828380320584}}};
+}
+
 void shared_handles_give_the_sequential_results() {
   const graspmc::Gripper gripper = graspmc::Gripper::bundled();
   const graspmc::Object object = graspmc::Object::bundled("plate");
   const graspmc::Evaluator evaluator = graspmc::Evaluator::builtin(gripper, object);
   const unsigned jobs = 4;
 
-  // Demonstrations on the plate's rim (`graspmc demos --object plate --count 3 --seed 4`, which
-  // takes seconds, too long for valgrind), and poses to evaluate: those, one above the centre,
-  // one far away, one inside the plate.
-  const std::vector<graspmc::Pose> demos = {
-      {{-0.13349979260472392, 0.054976137742762624, 0.01880034636556274},
-       {0.474400159432653, -0.6015816501235927, 0.43357640122027175, -0.47440015943265323}},
-      {{0.11995803537569841, -0.07915985539878864, 0.016255595599533712},
-       {0.4984117756671815, -0.4944516031696612, -0.5086148010779143, 0.4984117756671815}},
-      {{-0.11322698412962848, -0.08864447123651377, 0.015952865744256604},
-       {0.5068828380320585, 0.45751804974566507, 0.5261338338997551, 0.5068828380320584}}};
+  // The rim demonstrations, and poses to evaluate: those, one above the centre, one far away,
+  // one inside the plate.
+  const std::vector<graspmc::Pose> demos = plate_rim_demonstrations();
   std::vector<graspmc::Pose> poses = demos;
   poses.push_back({{0.0, 0.0, 0.1}, {0.0, 1.0, 0.0, 0.0}});
   poses.push_back({{1.0, 1.0, 1.0}, {1.0, 0.0, 0.0, 0.0}});
@@ -174,7 +178,10 @@ void stress_round(unsigned thread, unsigned round, const graspmc::Gripper &share
   options.seed = thread * 100 + round;
   options.algorithm = GMC_ALGORITHM_RANDOM_WALK;
   options.burn_in = 2;
-  graspmc::Learner walk = graspmc::Learner::create(round % 2 == 0 ? shared_evaluator : own, demos, options);
+  // A learner needs a valid demonstration: the rim grasps for the shared evaluator (the bundled
+  // gripper on the plate), the bump's centre for the quality callback.
+  graspmc::Learner walk = round % 2 == 0 ? graspmc::Learner::create(shared_evaluator, plate_rim_demonstrations(), options)
+                                         : graspmc::Learner::create(quality, demos, options);
   options.algorithm = GMC_ALGORITHM_KAMELEON;
   options.sketch_size = 20;
   options.subsample = 10;

@@ -288,9 +288,107 @@ static void load_errors(void) {
   gmc_evaluator_free(NULL);
 }
 
+/* A caller's quality for demonstrations on the cube: valid on its top face only; counts calls
+ * and stops the search (through the progress callback) after `stop_after` evaluations. */
+typedef struct top_face_state {
+  uint64_t calls;
+  uint64_t stop_after; /* 0: never */
+  uint64_t reports;
+  uint64_t last_evaluations;
+  int monotone;
+} top_face_state;
+
+static int32_t top_face_quality(void *user_data, const gmc_pose *grasp, double *quality) {
+  ((top_face_state *)user_data)->calls++;
+  *quality = grasp->position[2] > 0.019 ? 1.0 : 0.0;
+  return 0;
+}
+
+static int32_t stop_at(void *user_data, const gmc_demonstration_progress *progress) {
+  top_face_state *state = (top_face_state *)user_data;
+  state->reports++;
+  if (progress->evaluations < state->last_evaluations || progress->surface_points_done > progress->surface_points) {
+    state->monotone = 0;
+  }
+  state->last_evaluations = progress->evaluations;
+  return state->stop_after != 0 && progress->evaluations == state->stop_after;
+}
+
+static void check_statistics_add_up(const gmc_demonstration_statistics *stats, uint64_t calls) {
+  CHECK(stats->evaluations_valid + stats->evaluations_collision + stats->evaluations_no_contact +
+            stats->evaluations_no_force_closure + stats->evaluations_unscored ==
+        stats->evaluations);
+  CHECK(stats->evaluations == calls);
+  CHECK(stats->evaluating_seconds <= stats->elapsed_seconds);
+}
+
+/* Fewer demonstrations than asked: GMC_STATUS_INCOMPLETE with those found written and the
+ * verdicts counted; progress and cancellation; a buffer smaller than the count. */
+static void demonstration_outcomes(void) {
+  const gmc_object *object = gmc_fixture_cube();
+  top_face_state state = {0, 0, 0, 0, 1};
+  gmc_quality_callback callback = {sizeof(gmc_quality_callback), &state, top_face_quality, NULL};
+  const gmc_evaluator *evaluator = NULL;
+  gmc_demonstration_options options;
+  gmc_demonstration_statistics stats;
+  gmc_demonstration demos[50];
+  size_t count = 99, i;
+
+  CHECK_OK(gmc_evaluator_new_quality_callback(&callback, &evaluator));
+  CHECK_OK(gmc_demonstration_options_default(&options));
+  /* One grasp per surface point: on it, along the normal. */
+  options.tilt_rings = 0;
+  options.rolls = 1;
+  options.depth_steps = 1;
+  options.min_depth = 0.0;
+  options.max_depth = 0.0;
+  options.count = 50;
+  /* The 4 cm top face holds a few demonstrations 2 cm apart, not 50. */
+  CHECK_STATUS(gmc_demonstrate(evaluator, object, &options, demos, 50, &count), GMC_STATUS_INCOMPLETE,
+               "the surface is exhausted");
+  CHECK(strstr(gmc_check_last_error(), "no force closure") != NULL);
+  CHECK(count >= 1 && count < 50);
+  for (i = 0; i < count; i++) CHECK(demos[i].pose.position[2] > 0.019 && demos[i].quality == 1.0);
+
+  memset(&stats, 0, sizeof stats);
+  stats.struct_size = sizeof stats;
+  state.calls = 0;
+  CHECK_STATUS(gmc_demonstrate_with_progress(evaluator, object, &options, demos, 50, &count, &stats, stop_at, &state),
+               GMC_STATUS_INCOMPLETE, "exhausted");
+  CHECK(stats.exhausted && stats.searched + stats.skipped == stats.surface_points);
+  CHECK(stats.without_valid_grasp + stats.too_close + count == stats.searched);
+  CHECK(stats.evaluations_valid >= count && stats.spacing == options.surface_spacing);
+  check_statistics_add_up(&stats, state.calls);
+  CHECK(state.reports >= stats.evaluations && state.monotone);
+
+  /* A progress callback that returns nonzero cancels; what was done is reported. */
+  state.calls = 0;
+  state.stop_after = 10;
+  CHECK_STATUS(gmc_demonstrate_with_progress(evaluator, object, &options, demos, 50, &count, &stats, stop_at, &state),
+               GMC_STATUS_CANCELLED, "returned 1");
+  CHECK(stats.evaluations == 10 && !stats.exhausted);
+  check_statistics_add_up(&stats, state.calls);
+
+  /* As many as asked: OK. */
+  options.count = 1;
+  CHECK_OK(gmc_demonstrate_with_progress(evaluator, object, &options, demos, 1, &count, &stats, NULL, NULL));
+  CHECK(count == 1 && stats.evaluations_valid >= 1 && !stats.exhausted);
+  /* A buffer smaller than the count is refused before any evaluation. */
+  options.count = 3;
+  state.calls = 0;
+  CHECK_STATUS(gmc_demonstrate(evaluator, object, &options, demos, 2, &count), GMC_STATUS_BUFFER_TOO_SMALL, "out");
+  CHECK(state.calls == 0);
+  stats.struct_size = 8;
+  CHECK_STATUS(gmc_demonstrate_with_progress(evaluator, object, &options, demos, 3, &count, &stats, NULL, NULL),
+               GMC_STATUS_INVALID_ARGUMENT, "statistics");
+  gmc_evaluator_free(evaluator);
+  gmc_object_free(object);
+}
+
 int main(void) {
   builtin_evaluator();
   demonstrations();
+  demonstration_outcomes();
   quality_callback();
   contact_callback();
   load_errors();

@@ -92,7 +92,7 @@ static void runs_continue_and_cancel(void) {
   const gmc_evaluator *evaluator = make_evaluator(&state);
   gmc_learner_options options = small_options(3);
   gmc_learner *one = make_learner(evaluator, &options), *two = make_learner(evaluator, &options);
-  progress_log log = {0, 150, {0, 0, 0, 0, 0, 0}};
+  progress_log log = {0, 150, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}};
   size_t count = 0, i;
   gmc_learner_statistics stats;
 
@@ -244,8 +244,85 @@ static void bundled_assets(void) {
   gmc_gripper_free(gripper);
 }
 
+/* Each evaluation counted once: the callback's calls are the learner's evaluations and the
+ * sketch's; the counts by verdict sum to the total; the times nest. */
+static void statistics_add_up(void) {
+  quality_state state = {0, -1, 0};
+  const gmc_evaluator *evaluator = make_evaluator(&state);
+  gmc_learner_options options = small_options(5);
+  gmc_learner *learner = make_learner(evaluator, &options);
+  gmc_learner_statistics stats;
+  CHECK_OK(gmc_learner_run(learner, 100, NULL, NULL));
+  CHECK_OK(gmc_learner_run(learner, 50, NULL, NULL));
+  memset(&stats, 0, sizeof stats);
+  stats.struct_size = sizeof stats;
+  CHECK_OK(gmc_learner_stats(learner, &stats));
+  CHECK(stats.evaluations_valid + stats.evaluations_collision + stats.evaluations_no_contact +
+            stats.evaluations_no_force_closure + stats.evaluations_unscored + stats.evaluations_failed ==
+        stats.evaluations);
+  CHECK((uint64_t)state.calls == stats.evaluations + stats.sketch_evaluations);
+  CHECK(stats.evaluations > 150 && stats.sketch_evaluations >= 200);
+  CHECK(stats.evaluating_seconds <= stats.elapsed_seconds);
+  CHECK(stats.sketch_evaluating_seconds <= stats.sketch_seconds);
+  gmc_learner_free(learner);
+  gmc_evaluator_free(evaluator);
+}
+
+typedef struct sketch_log {
+  int calls;
+  uint64_t stop_at; /* sketch_points that cancels; 0 = never */
+  int phases_ok;
+  gmc_learner_progress last;
+} sketch_log;
+
+static int32_t record_sketch(void *user_data, const gmc_learner_progress *progress) {
+  sketch_log *log = (sketch_log *)user_data;
+  log->calls++;
+  if (progress->phase != GMC_LEARNER_PHASE_SKETCH || progress->sketch_size != 200) log->phases_ok = 0;
+  log->last = *progress;
+  return log->stop_at != 0 && progress->sketch_points == log->stop_at ? 5 : 0;
+}
+
+/* gmc_learner_new_with_progress reports the sketch's drawing and can be cancelled; a learner
+ * from demonstrations that are all invalid is refused with their verdicts. */
+static void sketch_progress_and_invalid_demonstrations(void) {
+  quality_state state = {0, -1, 0};
+  const gmc_evaluator *evaluator = make_evaluator(&state);
+  gmc_learner_options options = small_options(6);
+  gmc_learner *learner = NULL;
+  gmc_pose demos[4];
+  sketch_log log;
+  int i;
+  demonstrations(demos);
+  memset(&log, 0, sizeof log);
+  log.phases_ok = 1;
+  CHECK_OK(gmc_learner_new_with_progress(evaluator, demos, 4, &options, record_sketch, &log, &learner));
+  CHECK(log.phases_ok && log.calls > 0 && log.last.sketch_points == 200);
+  CHECK(log.last.sketch_max_evaluations == options.sketch_max_evaluations);
+  CHECK(log.last.struct_size == sizeof(gmc_learner_progress));
+  gmc_learner_free(learner);
+
+  memset(&log, 0, sizeof log);
+  log.phases_ok = 1;
+  log.stop_at = 50;
+  learner = NULL;
+  CHECK_STATUS(gmc_learner_new_with_progress(evaluator, demos, 4, &options, record_sketch, &log, &learner),
+               GMC_STATUS_CANCELLED, "returned 5");
+  CHECK(learner == NULL && log.last.sketch_points == 50);
+
+  for (i = 0; i < 4; i++) demos[i].position[0] += 1.0;
+  state.calls = 0;
+  CHECK_STATUS(gmc_learner_new(evaluator, demos, 4, &options, &learner), GMC_STATUS_INVALID_ARGUMENT,
+               "none of the 4 is a valid grasp");
+  CHECK(strstr(gmc_check_last_error(), "4 no force closure") != NULL);
+  CHECK(learner == NULL && state.calls == 4);
+  gmc_evaluator_free(evaluator);
+}
+
 int main(void) {
   runs_continue_and_cancel();
+  statistics_add_up();
+  sketch_progress_and_invalid_demonstrations();
   a_failing_callback_keeps_the_chain();
   bad_arguments();
   bundled_assets();

@@ -688,9 +688,10 @@ class Evaluator : public detail::UniqueHandle<const gmc_evaluator, gmc_evaluator
   return options;
 }
 
-/// Up to `options.count` demonstrations on `object` judged by `evaluator` (gmc_demonstrate);
-/// fewer when the surface points run out. Deterministic for a given seed. A callback
-/// evaluator's exception propagates.
+/// `options.count` demonstrations on `object` judged by `evaluator` (gmc_demonstrate).
+/// Deterministic for a given seed. Throws Error with GMC_STATUS_INCOMPLETE when the surface is
+/// exhausted with fewer found (the message gives the verdicts; gmc_demonstrate itself returns
+/// those found). A callback evaluator's exception propagates.
 [[nodiscard]] inline std::vector<Demonstration> demonstrate(
     const Evaluator &evaluator, const Object &object,
     const DemonstrationOptions &options = demonstration_options_default()) {

@@ -545,3 +545,67 @@ fn demos_learn_and_evaluate_write_the_same_bytes_for_the_same_seed_whatever_the_
         assert!(json(&timed).contains(&format!("\"{field}\"")), "{field}");
     }
 }
+
+/// Runs `graspmc` with `args` in the folder `dir` and fails the test unless it succeeded.
+fn graspmc_ok_in(dir: &Path, args: &[&str]) -> String {
+    let output = Command::new(env!("CARGO_BIN_EXE_graspmc"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the graspmc binary runs");
+    assert!(
+        output.status.success(),
+        "graspmc {args:?} failed: {}",
+        stderr(&output)
+    );
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "demonstrates and learns at 20 seeds: run in release"
+)]
+fn the_readme_commands_work_at_every_seed() {
+    for seed in 0..20u64 {
+        let dir = tempfile::tempdir().unwrap();
+        let seed_text = seed.to_string();
+        // `graspmc learn` with no argument (the seed aside), writing into the working folder.
+        let learn: Vec<&str> = if seed == 0 {
+            vec!["learn"]
+        } else {
+            vec!["learn", "--seed", &seed_text]
+        };
+        let summary = graspmc_ok_in(dir.path(), &learn);
+        assert!(
+            summary.contains("distinct valid grasps"),
+            "seed {seed}: {summary}"
+        );
+        let (_, grasps) = read_csv(&dir.path().join("grasps.csv"));
+        assert!(!grasps.is_empty(), "seed {seed}: no grasps learned");
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.path().join("grasps.json")).unwrap()).unwrap();
+        assert_eq!(json["demonstrations"].as_array().unwrap().len(), 5, "seed {seed}");
+        // `graspmc demos --object plate --count 5 -o demos.csv`.
+        let written = graspmc_ok_in(
+            dir.path(),
+            &[
+                "demos",
+                "--object",
+                "plate",
+                "--count",
+                "5",
+                "-o",
+                "demos.csv",
+                "--seed",
+                &seed_text,
+            ],
+        );
+        assert!(
+            written.starts_with("5 demonstrations of plate"),
+            "seed {seed}: {written}"
+        );
+        let (_, rows) = read_csv(&dir.path().join("demos.csv"));
+        assert_eq!(rows.len(), 5, "seed {seed}");
+    }
+}

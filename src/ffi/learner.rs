@@ -17,7 +17,7 @@ use super::shared::SharedHandle;
 use super::sized_output::SizedOutput;
 use crate::learner::{
     Bias, Learner, LearnerAlgorithm, LearnerError, LearnerOptions, LearnerStats, Progress, RegionCovariances,
-    RunEnd, SketchOptions, SketchProgress, WalkSteps,
+    RunEnd, SketchOptions, SketchProgress, WalkSteps, no_valid_demonstration,
 };
 use crate::pose::Pose;
 use crate::sampler::SamplerError;
@@ -788,10 +788,9 @@ fn learner_error(error: LearnerError) -> FfiError {
             error.reason,
         ),
         LearnerError::InvalidDemonstrations(reason) => FfiError::invalid_argument("demonstrations", reason),
-        LearnerError::NoValidDemonstration { .. } => FfiError {
-            status: gmc_status::InvalidArgument,
-            message: format!("argument `demonstrations`: {message}"),
-        },
+        LearnerError::NoValidDemonstration { evaluations } => {
+            FfiError::invalid_argument("demonstrations", no_valid_demonstration(&evaluations))
+        }
         LearnerError::Cancelled { .. } => FfiError {
             status: gmc_status::Cancelled,
             message,

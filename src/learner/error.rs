@@ -45,12 +45,9 @@ impl fmt::Display for LearnerError {
         match self {
             LearnerError::InvalidOption(error) => write!(f, "learner option {error}"),
             LearnerError::InvalidDemonstrations(reason) => write!(f, "demonstrations: {reason}"),
-            LearnerError::NoValidDemonstration { evaluations } => write!(
-                f,
-                "demonstrations: none of the {} is a valid grasp for the evaluator ({evaluations}); \
-                 a learner starts from a valid one",
-                evaluations.total()
-            ),
+            LearnerError::NoValidDemonstration { evaluations } => {
+                write!(f, "demonstrations: {}", no_valid_demonstration(evaluations))
+            }
             LearnerError::Cancelled { evaluations } => {
                 write!(f, "cancelled while drawing the rough sketch, after {evaluations}")
             }
@@ -70,3 +67,12 @@ impl fmt::Display for LearnerError {
 }
 
 impl std::error::Error for LearnerError {}
+
+/// Why demonstrations whose evaluations found `evaluations` cannot start a learner.
+pub(crate) fn no_valid_demonstration(evaluations: &EvaluationCounts) -> String {
+    format!(
+        "none of the {} is a valid grasp for the evaluator, {evaluations}; a learner starts from a \
+         valid one",
+        evaluations.total()
+    )
+}

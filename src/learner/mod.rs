@@ -9,6 +9,7 @@ mod spread;
 pub use crate::evaluate::EvaluationCounts;
 pub use density::GraspDensity;
 pub use error::LearnerError;
+pub(crate) use error::no_valid_demonstration;
 pub use grasp_learner::{ChainSample, Learner, LearnerStats, Progress, RunEnd};
 pub use grasps::LearnedGrasp;
 pub use options::{
