@@ -156,14 +156,14 @@ pub enum DemonstrationError {
         /// How many were asked for.
         wanted: usize,
         /// What the search did: how many points were tried, the verdicts of the evaluations.
-        stats: DemonstrationStats,
+        stats: Box<DemonstrationStats>,
     },
     /// The progress callback asked to stop.
     Cancelled {
         /// The demonstrations found until then.
         found: Vec<Demonstration>,
         /// What the search did until then.
-        stats: DemonstrationStats,
+        stats: Box<DemonstrationStats>,
     },
     /// The options are out of range.
     InvalidOptions(String),
@@ -496,7 +496,7 @@ pub fn demonstrate_with_progress(
         stats.evaluations = tally.counts;
         stats.evaluating_time = tally.evaluating;
         stats.elapsed = started.elapsed();
-        stats
+        Box::new(stats)
     };
     let mut report = |stats: &DemonstrationStats, tally: &EvaluationTally, found: usize| {
         progress(&DemonstrationProgress {
@@ -574,7 +574,7 @@ pub fn demonstrate_with_progress(
                 if found.len() == options.count {
                     return Ok(DemonstrationOutcome {
                         demonstrations: found,
-                        stats: finish(stats, &tally),
+                        stats: *finish(stats, &tally),
                     });
                 }
             }

@@ -776,12 +776,12 @@ pub unsafe extern "C" fn gmc_demonstrate_with_progress(
                 match error {
                     DemonstrationError::TooFew { found, stats, .. } => {
                         let status = gmc_status::Incomplete;
-                        (found, stats, Err(FfiError { status, message }))
+                        (found, *stats, Err(FfiError { status, message }))
                     }
                     DemonstrationError::Cancelled { found, stats } => {
                         let message = format!("the progress callback returned {stopped_with}: {message}");
                         let status = gmc_status::Cancelled;
-                        (found, stats, Err(FfiError { status, message }))
+                        (found, *stats, Err(FfiError { status, message }))
                     }
                     DemonstrationError::Evaluate(error) => return Err(evaluate_error(error)),
                     DemonstrationError::InvalidOptions(reason) => {
