@@ -46,12 +46,6 @@
 
 
 /**
- * The most surface points a search goes through at its finest level; the spacing of a larger
- * surface grows to keep within it.
- */
-#define MAX_SURFACE_POINTS (1 << 16)
-
-/**
  * The fingers closed onto the object in force closure (ε > 0).
  */
 #define GMC_GRASP_VALID 0
