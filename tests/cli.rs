@@ -655,12 +655,11 @@ fn graspmc_ok_in(dir: &Path, args: &[&str]) -> String {
 }
 
 #[test]
-#[cfg_attr(
-    debug_assertions,
-    ignore = "demonstrates and learns at 20 seeds: run in release"
-)]
-fn the_readme_commands_work_at_every_seed() {
-    for seed in 0..20u64 {
+#[cfg_attr(debug_assertions, ignore = "demonstrates and learns: run in release")]
+fn the_readme_commands_work() {
+    // The README's commands as written (seed 0), and at two seeds where the plate's search
+    // used to stop short; tests/demonstrations.rs runs the same search at every seed 0-19.
+    for seed in [0u64, 5, 14] {
         let dir = tempfile::tempdir().unwrap();
         let seed_text = seed.to_string();
         // `graspmc learn` with no argument (the seed aside), writing into the working folder.

@@ -71,12 +71,25 @@ fn bundled(mesh: TriangleMesh) -> GraspObject {
 #[test]
 #[cfg_attr(debug_assertions, ignore = "long: run in release by scripts/test-all.sh")]
 fn bundled_objects_with_the_bundled_gripper_at_every_seed() {
-    for name in graspmc::assets::OBJECT_NAMES {
-        for seed in 0..20 {
-            let object = bundled(graspmc::assets::object_mesh(name).unwrap());
-            five_demonstrations(&format!("{name}, seed {seed}"), bundled_gripper(), object, seed);
+    // 60 searches of ~10,000–80,000 evaluations: spread over the cores, each search on its own.
+    let jobs: Vec<(&str, u64)> = graspmc::assets::OBJECT_NAMES
+        .iter()
+        .flat_map(|&name| (0..20).map(move |seed| (name, seed)))
+        .collect();
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    std::thread::scope(|scope| {
+        for _ in 0..threads {
+            scope.spawn(|| {
+                while let Some(&(name, seed)) =
+                    jobs.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed))
+                {
+                    let object = bundled(graspmc::assets::object_mesh(name).unwrap());
+                    five_demonstrations(&format!("{name}, seed {seed}"), bundled_gripper(), object, seed);
+                }
+            });
         }
-    }
+    });
 }
 
 #[test]
