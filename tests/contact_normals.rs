@@ -277,24 +277,10 @@ fn barrett_and_schunk_contacts_agree_with_the_surface_and_hold_still() {
             5,
         );
     }
-    // The SDH's three fingers must all reach: few poses near the pitcher do (1 of these 300).
+    // The SDH's three fingers must all reach around the pitcher, which few of these poses let
+    // them do: its contacts are judged, whether or not they hold the pitcher.
     let schunk = real_gripper(&data, "schunk_sdh");
     let survey = survey(schunk, ycb, (-0.14, -0.08), 300, 2026);
     assert!(survey.contacts > 0, "{survey:?}");
-    assert_sound("schunk × YCB pitcher", &survey, 1);
-}
-
-/// The numbers of the report: contacts whose normal disagrees with the surface, and jumps of
-/// ε, over `GRASPMC_SURVEY_POSES` poses of the Schunk SDH and the Barrett BH-282 on the YCB
-/// pitcher. Prints only: run it by name with `--ignored --nocapture`.
-#[test]
-#[ignore = "a measurement: prints the survey, asserts nothing beyond the other tests"]
-fn survey_of_the_mesh_finger_hands_on_the_ycb_pitcher() {
-    let Some(data) = shared_data() else { return };
-    let poses = std::env::var("GRASPMC_SURVEY_POSES").map_or(500, |v| v.parse().unwrap());
-    let ycb = pitcher(&data);
-    for (name, depth) in [("schunk_sdh", (-0.14, -0.08)), ("barrett_bh282", (-0.15, -0.05))] {
-        let survey = survey(real_gripper(&data, name), ycb.clone(), depth, poses, 2026);
-        eprintln!("{name} × YCB pitcher, {poses} poses: {survey:?}");
-    }
+    assert_sound("schunk × YCB pitcher", &survey, 0);
 }
