@@ -149,23 +149,24 @@ fn agreement(seed: u64, sets: usize, torsional: f64) -> Tally {
     total
 }
 
-/// The seed of the agreement sets: the default run checks a prefix of the 10,000.
+/// The seed of the agreement sets: the default run checks a prefix of the long run's.
 const AGREEMENT_SEED: u64 = 0x6753_0001;
 
-/// The full 10,000-set agreement. Qhull needs up to ~0.25 s for the largest sets (8 contacts ×
-/// 16 edges), about 3 CPU-minutes in all, so it is opt-in:
-/// `cargo test --release --test gws_random -- --ignored`.
+/// The long agreement: `GRASPMC_AGREEMENT_SETS` sets (3,000 by default, about a minute of Qhull
+/// on one core; 10,000 by hand, about 3 CPU-minutes, where the largest sets of 8 contacts × 16
+/// edges take Qhull up to ~0.25 s each).
 #[test]
-#[ignore = "about 3 CPU-minutes of Qhull; run with --release -- --ignored"]
-fn fast_path_matches_qhull_on_10000_random_sets() {
-    let tally = agreement(AGREEMENT_SEED, 10_000, 0.0);
-    eprintln!("fast vs qhull, 10,000 sets: {tally:?}");
-    assert!(tally.force_closure > 1_000, "{tally:?}");
-    assert!(tally.rejected > 1_000, "{tally:?}");
-    assert!(tally.fallback * 100 <= 10_000, "fallbacks above 1%: {tally:?}");
+#[ignore = "about a CPU-minute of Qhull; run with --release -- --ignored"]
+fn fast_path_matches_qhull_on_thousands_of_random_sets() {
+    let sets = std::env::var("GRASPMC_AGREEMENT_SETS").map_or(3_000, |v| v.parse().expect("a set count"));
+    let tally = agreement(AGREEMENT_SEED, sets, 0.0);
+    eprintln!("fast vs qhull, {sets} sets: {tally:?}");
+    assert!(tally.force_closure > sets / 10, "{tally:?}");
+    assert!(tally.rejected > sets / 10, "{tally:?}");
+    assert!(tally.fallback * 100 <= sets, "fallbacks above 1%: {tally:?}");
 }
 
-/// The first 300 of the 10,000 agreement sets, in the default run.
+/// The first 300 of the agreement sets, in the default run.
 #[test]
 fn fast_path_matches_qhull_on_random_sets() {
     let tally = agreement(AGREEMENT_SEED, 300, 0.0);
