@@ -276,10 +276,14 @@ pub(crate) fn advancing_time_of_impact(
         let mut nearest = (f64::INFINITY, Stop::Object);
         for (mover, pose) in movers.iter().zip(&poses) {
             let shape = &shapes.shapes()[mover.shape];
-            let mut clearance = object_gap(shape, pose, object, resolution.reach)?;
+            // Only a gap that would hold this step's advance below what the shapes measured so
+            // far allow matters: gaps beyond that are measured no farther (but always beyond
+            // the tolerance, so that a gap cut short never reads as a stop).
+            let reach = |bound: f64| bound.max(2.0 * resolution.tolerance).min(resolution.reach);
+            let mut clearance = object_gap(shape, pose, object, reach(advance * mover.speed))?;
             nearest = nearest.min_by_gap((clearance, Stop::Object));
             for obstacle in obstacles.iter().filter(|o| plan.is_tested(mover.shape, o.index)) {
-                let obstacle_clearance = obstacle_gap(shape, pose, obstacle, resolution.reach)?;
+                let obstacle_clearance = obstacle_gap(shape, pose, obstacle, reach(clearance))?;
                 nearest = nearest.min_by_gap((obstacle_clearance, Stop::Gripper));
                 clearance = clearance.min(obstacle_clearance);
             }

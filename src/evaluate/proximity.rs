@@ -108,7 +108,15 @@ pub(crate) fn object_gap(
     }
     let mut gap = reach;
     for (piece_pose, piece) in placed_pieces(shape, pose) {
-        for triangle in candidates(object, &piece_pose, piece.compute_local_aabb().loosened(reach)) {
+        let local_box = piece.compute_local_aabb();
+        let inverse = piece_pose.inverse();
+        for triangle in candidates(object, &piece_pose, local_box.loosened(reach)) {
+            // A triangle whose box misses the piece's box loosened by the smallest gap found
+            // so far cannot be nearer.
+            let corners = [triangle.a, triangle.b, triangle.c].map(|corner| inverse.transform_point(corner));
+            if gap < reach && !Aabb::from_points(corners).intersects(&local_box.loosened(gap)) {
+                continue;
+            }
             let contact = query::contact(&piece_pose, piece, &ParryPose::IDENTITY, &triangle, gap)
                 .map_err(geometry_error)?;
             if let Some(contact) = contact {

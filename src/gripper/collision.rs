@@ -8,6 +8,13 @@
 //! point of the hull's surface lies farther than [`HULL_TOLERANCE`] from the mesh (checked on
 //! points spread over every hull face at most [`HULL_SAMPLE_SPACING`] apart), a test that
 //! needs no closed mesh, so that open and inside-out link meshes are judged alike.
+//!
+//! A convex piece's query cost grows with its vertex count (parry finds a support point by
+//! visiting every vertex), and a hull of a finely tessellated link keeps hundreds of vertices
+//! on its rounded parts. Each hull and each decomposition piece is therefore simplified to the
+//! hull of a subset of its vertices that leaves none of them farther than
+//! [`HULL_SIMPLIFICATION_TOLERANCE`] outside: the simplified piece lies inside the piece and
+//! its surface within that distance of the piece's.
 
 use std::ops::Range;
 
@@ -27,6 +34,12 @@ pub const HULL_TOLERANCE: f64 = 1e-3;
 /// The largest spacing of the points on each hull face at which the hull's distance to its
 /// mesh is measured (metres).
 pub const HULL_SAMPLE_SPACING: f64 = 5e-4;
+
+/// The largest distance of a convex piece's vertex outside its simplified hull (metres).
+pub const HULL_SIMPLIFICATION_TOLERANCE: f64 = 2e-4;
+
+/// Convex pieces with at most this many vertices are kept as they are.
+const SIMPLE_PIECE_VERTICES: usize = 24;
 
 /// The most sample points along a hull triangle's edge, whatever its length.
 const MAX_EDGE_SAMPLES: usize = 64;
@@ -152,13 +165,77 @@ impl QueryShapes {
 fn convex_stand_in(mesh: &TriMesh) -> Option<(SharedShape, ShapeRepresentation)> {
     let hull = ConvexPolyhedron::from_convex_hull(mesh.vertices())?;
     if hull_within_tolerance(&hull, mesh) {
-        return Some((SharedShape::new(hull), ShapeRepresentation::ConvexHull));
+        return Some((
+            SharedShape::new(simplified(hull)),
+            ShapeRepresentation::ConvexHull,
+        ));
     }
     let decomposition = SharedShape::convex_decomposition(mesh.vertices(), mesh.indices());
-    let pieces = decomposition
+    let pieces: Vec<(ParryPose, SharedShape)> = decomposition
         .as_compound()
-        .map_or(0, |compound| compound.shapes().len());
-    (pieces > 0).then_some((decomposition, ShapeRepresentation::ConvexDecomposition))
+        .map_or_else(Vec::new, |compound| compound.shapes().to_vec())
+        .into_iter()
+        .map(|(pose, piece)| match piece.as_convex_polyhedron() {
+            Some(polyhedron) => (pose, SharedShape::new(simplified(polyhedron.clone()))),
+            None => (pose, piece),
+        })
+        .collect();
+    (!pieces.is_empty()).then(|| {
+        (
+            SharedShape::compound(pieces),
+            ShapeRepresentation::ConvexDecomposition,
+        )
+    })
+}
+
+/// The hull of the fewest vertices of `polyhedron`, added farthest first, that leaves no
+/// vertex farther than [`HULL_SIMPLIFICATION_TOLERANCE`] outside it; `polyhedron` itself when
+/// it has few vertices or no smaller hull does.
+fn simplified(polyhedron: ConvexPolyhedron) -> ConvexPolyhedron {
+    let points = polyhedron.points();
+    if points.len() <= SIMPLE_PIECE_VERTICES {
+        return polyhedron;
+    }
+    // Start from the extreme vertices along the axes and the cube's diagonals.
+    let mut chosen: Vec<usize> = Vec::new();
+    for x in -1..=1 {
+        for y in -1..=1 {
+            for z in -1..=1 {
+                let direction = ParryVector::new(x as f64, y as f64, z as f64);
+                if direction == ParryVector::ZERO {
+                    continue;
+                }
+                let extreme = (0..points.len())
+                    .max_by(|&a, &b| points[a].dot(direction).total_cmp(&points[b].dot(direction)))
+                    .unwrap_or(0);
+                if !chosen.contains(&extreme) {
+                    chosen.push(extreme);
+                }
+            }
+        }
+    }
+    while chosen.len() < points.len() {
+        let subset: Vec<ParryVector> = chosen.iter().map(|&i| points[i]).collect();
+        let next = match ConvexPolyhedron::from_convex_hull(&subset) {
+            Some(candidate) => {
+                let (index, distance) = (0..points.len())
+                    .map(|i| (i, candidate.distance_to_local_point(points[i], true)))
+                    .max_by(|a, b| a.1.total_cmp(&b.1))
+                    .unwrap_or((0, 0.0));
+                if distance <= HULL_SIMPLIFICATION_TOLERANCE {
+                    return candidate;
+                }
+                Some(index).filter(|index| !chosen.contains(index))
+            }
+            // A flat subset has no hull: take the next vertex not yet chosen.
+            None => (0..points.len()).find(|i| !chosen.contains(i)),
+        };
+        match next {
+            Some(index) => chosen.push(index),
+            None => break,
+        }
+    }
+    polyhedron
 }
 
 /// Whether every sampled point of the hull's surface is within [`HULL_TOLERANCE`] of `mesh`.
