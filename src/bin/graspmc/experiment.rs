@@ -315,6 +315,7 @@ fn study(
                 &name,
                 args.demo_count as usize,
                 derive_seed(seed, &[key, 0]),
+                |_| ControlFlow::Continue(()),
             )?;
             let studied = StudiedObject {
                 name,
