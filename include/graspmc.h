@@ -202,11 +202,6 @@
 #define GMC_ABI_VERSION 1
 
 /**
- * The largest distance of a convex piece's vertex outside its simplified hull (metres).
- */
-#define HULL_SIMPLIFICATION_TOLERANCE 2e-4
-
-/**
  * The result of a graspmc C function: `GMC_STATUS_OK` (0) or the kind of failure; the
  * thread-local last-error message (`gmc_last_error_message`) says what exactly went wrong.
  *
