@@ -8,19 +8,8 @@ mod mesh_support;
 use std::path::{Path, PathBuf};
 
 use graspmc::gripper::{GraspSpec, Gripper, GripperError, GripperModel, UrdfOptions};
-use mesh_support::{ScratchDir, required_shared_data};
+use mesh_support::{GRIPPERS, ScratchDir, required_shared_data};
 use nalgebra::Vector3;
-
-const GRIPPERS: [&str; 8] = [
-    "barrett_bh282",
-    "baxter_electric_gripper",
-    "franka_hand",
-    "pr2_gripper",
-    "robotiq_2f_140",
-    "robotiq_2f_85",
-    "schunk_sdh",
-    "wsg_50",
-];
 
 fn urdf_path(name: &str) -> PathBuf {
     required_shared_data()

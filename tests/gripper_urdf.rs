@@ -5,23 +5,12 @@ mod mesh_support;
 
 use std::path::{Path, PathBuf};
 
-use mesh_support::{ScratchDir, shared_data};
+use mesh_support::{GRIPPERS, ScratchDir, shared_data};
 
 use graspmc::gripper::{
     CollisionGeometry, GraspSpec, Gripper, GripperErrorKind, GripperModel, JointKind, UrdfOptions,
 };
 use nalgebra::Vector3;
-
-const GRIPPERS: [&str; 8] = [
-    "barrett_bh282",
-    "baxter_electric_gripper",
-    "franka_hand",
-    "pr2_gripper",
-    "robotiq_2f_140",
-    "robotiq_2f_85",
-    "schunk_sdh",
-    "wsg_50",
-];
 
 fn urdf_path(data: &Path, name: &str) -> PathBuf {
     data.join("grippers").join(name).join(format!("{name}.urdf"))

@@ -762,23 +762,15 @@ pub unsafe extern "C" fn gmc_gripper_joint_values(
         // SAFETY: per the contract.
         let gripper = unsafe { gmc_gripper::borrow(gripper, "gripper") }?;
         // SAFETY: per the contract.
-        let closure = unsafe { read_slice(closure, finger_count, "closure") }?;
-        if closure.len() != gripper.fingers().len() {
-            return Err(FfiError::invalid_argument(
-                "finger_count",
-                format!(
-                    "is {}; the gripper has {} fingers",
-                    closure.len(),
-                    gripper.fingers().len()
-                ),
-            ));
-        }
-        if let Some(index) = closure.iter().position(|t| !(0.0..=1.0).contains(t)) {
-            return Err(FfiError::invalid_argument(
-                &format!("closure[{index}]"),
-                format!("is {}; it must lie in [0, 1]", closure[index]),
-            ));
-        }
+        let closure = unsafe {
+            read_values(
+                closure,
+                finger_count,
+                (gripper.fingers().len(), "fingers"),
+                ("closure", "finger_count"),
+                (|t: f64| (0.0..=1.0).contains(&t), "lie in [0, 1]"),
+            )
+        }?;
         let joint_values = gripper.joint_values(closure);
         // SAFETY: per the contract.
         unsafe {
@@ -820,20 +812,15 @@ pub unsafe extern "C" fn gmc_gripper_link_poses(
         // SAFETY: per the contract.
         let gripper = unsafe { gmc_gripper::borrow(gripper, "gripper") }?;
         // SAFETY: per the contract.
-        let values = unsafe { read_slice(joint_values, joint_count, "joint_values") }?;
-        let joints = gripper.model().joints().len();
-        if values.len() != joints {
-            return Err(FfiError::invalid_argument(
-                "joint_count",
-                format!("is {}; the gripper has {joints} joints", values.len()),
-            ));
-        }
-        if let Some(index) = values.iter().position(|v| !v.is_finite()) {
-            return Err(FfiError::invalid_argument(
-                &format!("joint_values[{index}]"),
-                format!("is {}; it must be finite", values[index]),
-            ));
-        }
+        let values = unsafe {
+            read_values(
+                joint_values,
+                joint_count,
+                (gripper.model().joints().len(), "joints"),
+                ("joint_values", "joint_count"),
+                (f64::is_finite, "be finite"),
+            )
+        }?;
         let link_poses = gripper
             .link_poses_in_frame(values)
             .into_iter()
@@ -841,4 +828,39 @@ pub unsafe extern "C" fn gmc_gripper_link_poses(
         // SAFETY: per the contract.
         unsafe { write_items(link_poses, poses, capacity, out_count, "poses", "poses") }
     })
+}
+
+/// Borrows the caller's array of `count` values, refused unless `count` is `expected.0` (the
+/// gripper's number of `expected.1`) and every value passes `valid.0` (`valid.1` says how).
+/// `names` are the array's and the count's argument names.
+///
+/// # Safety
+/// `pointer` is NULL or valid for reading `count` doubles during the call.
+unsafe fn read_values<'a>(
+    pointer: *const f64,
+    count: usize,
+    expected: (usize, &str),
+    names: (&str, &str),
+    valid: (impl Fn(f64) -> bool, &str),
+) -> Result<&'a [f64], FfiError> {
+    // SAFETY: forwarded contract.
+    let values = unsafe { read_slice(pointer, count, names.0) }?;
+    if values.len() != expected.0 {
+        return Err(FfiError::invalid_argument(
+            names.1,
+            format!(
+                "is {}; the gripper has {} {}",
+                values.len(),
+                expected.0,
+                expected.1
+            ),
+        ));
+    }
+    if let Some(index) = values.iter().position(|&v| !(valid.0)(v)) {
+        return Err(FfiError::invalid_argument(
+            &format!("{}[{index}]", names.0),
+            format!("is {}; it must {}", values[index], valid.1),
+        ));
+    }
+    Ok(values)
 }
