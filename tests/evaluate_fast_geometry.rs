@@ -72,3 +72,42 @@ fn parallel_fingers_closing_on_nothing_stop_on_each_other() {
         "the right finger stopped at {right}"
     );
 }
+
+/// Every gripper of ../shared/data.
+const SHARED_GRIPPERS: [&str; 8] = [
+    "franka_hand",
+    "robotiq_2f_85",
+    "robotiq_2f_140",
+    "barrett_bh282",
+    "schunk_sdh",
+    "pr2_gripper",
+    "baxter_electric_gripper",
+    "wsg_50",
+];
+
+#[test]
+fn every_shared_gripper_finds_a_valid_grasp_on_the_ycb_pitcher() {
+    let Some(object) = ycb_pitcher() else {
+        eprintln!("skipped: ../shared/data not found");
+        return;
+    };
+    let mut failures = Vec::new();
+    for name in SHARED_GRIPPERS {
+        let gripper = real_gripper(name).expect("the gripper loads");
+        let evaluator =
+            BuiltinEvaluator::new(gripper.clone(), object.clone(), BuiltinOptions::default()).unwrap();
+        // The default depths (gripper frame at the surface point), then depths from the
+        // gripper's reach along its approach axis (fingertips at the surface point).
+        let found = [false, true].into_iter().any(|reach_depths| {
+            let mut options = demonstration_options(&gripper, reach_depths);
+            options.count = 1;
+            options.max_surface_points = Some(40);
+            let mut rng = ChaCha8Rng::seed_from_u64(11);
+            demonstrate(&evaluator, &object, &options, &mut rng).is_ok_and(|demos| demos[0].quality > 0.0)
+        });
+        if !found {
+            failures.push(name);
+        }
+    }
+    assert!(failures.is_empty(), "no valid grasp on the pitcher: {failures:?}");
+}
