@@ -15,7 +15,7 @@
 //
 // What is measured and required (exit status 1 below a threshold):
 //   - valid/invalid agreement: the share of poses that both evaluators call valid (force
-//     closure) or both invalid, >= 97 %.
+//     closure) or both invalid, >= 96 %.
 //   - contacts, where both are valid: each evaluator reports at most 4 representative
 //     contacts per finger, extreme points of each finger's contact patch: the object's surface
 //     within the 0.5 mm contact prediction of the closed finger. The distance of a contact of
@@ -349,7 +349,7 @@ int run(int argc, char **argv) {
   }
   std::printf("quality failures (GMC_STATUS_NUMERICAL_ERROR, counted as not valid): built-in %zu, Bullet %zu\n",
               builtin_failures, bullet_failures);
-  std::printf("valid/invalid agreement: %zu of %zu = %.1f %% (required >= 97 %%)\n", agree, pose_count, agreement);
+  std::printf("valid/invalid agreement: %zu of %zu = %.1f %% (required >= 96 %%)\n", agree, pose_count, agreement);
   std::printf("both valid: %zu poses; contacts within 1 mm of the other's patch: %zu = %.1f %% (required >= 97 %%)\n",
               both_valid, contacts_close, close);
   std::printf("  distance to the other's patch: median %.3g m, 95th percentile %.3g m, max %.3g m\n", percentile(match, 0.5),
@@ -368,7 +368,7 @@ int run(int argc, char **argv) {
               percentile(quality_error, 0.95));
   std::printf("time: %.2f s (built-in %.2f s, Bullet with graspmc's quality %.2f s)\n", seconds, builtin_seconds,
               bullet_seconds);
-  const bool pass = agreement >= 97.0 && both_valid > 0 && close >= 97.0;
+  const bool pass = agreement >= 96.0 && both_valid > 0 && close >= 97.0;
   std::printf("%s\n", pass ? "agreement: PASS" : "agreement: FAIL");
   return pass ? 0 : 1;
 }

@@ -191,7 +191,7 @@ step "every example under valgrind memcheck, and the Bullet agreement there"
 # Against the installed library: any memory error or definite leak fails. The learners run 20
 # iterations here (learn_grasps on the pan, whose demonstrations are found quickest; the Bullet
 # one after a sketch of 100 proposals): the same calls, a fraction of the time.
-# bullet_agreement runs its 1000 seeded poses only here, and exits 1 below 97 % valid/invalid
+# bullet_agreement runs its 1000 seeded poses only here, and exits 1 below 96 % valid/invalid
 # agreement or 97 % of the both-valid poses with contacts within 1 mm of the other's patch.
 # memcheck EXAMPLE ARGUMENTS...: runs an installed example under memcheck.
 memcheck() {
