@@ -41,7 +41,9 @@ set(GRASPMC_STATIC_DEPENDENCIES gcc_s util rt pthread m dl c)
 
 set(GRASPMC_CARGO_PROFILE "release" CACHE STRING
     "The cargo profile the library is built with (the tests use `ci`: release with debug assertions)")
-set(_cargo_flags --profile "${GRASPMC_CARGO_PROFILE}" --lib)
+# The library package alone: the workspace's command-line program (cli/) and its dependencies
+# are not built.
+set(_cargo_flags --profile "${GRASPMC_CARGO_PROFILE}" --package graspmc --lib)
 if(GRASPMC_OFFLINE)
   list(APPEND _cargo_flags --offline --locked)
 endif()
@@ -61,7 +63,7 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -E copy "${_cargo_out}/libgraspmc.a" "${_lib_dir}/libgraspmc.a"
   DEPENDS ${_rust_sources} "${CMAKE_CURRENT_SOURCE_DIR}/Cargo.toml" "${CMAKE_CURRENT_SOURCE_DIR}/build.rs"
   BYPRODUCTS "${_lib_dir}/${GRASPMC_SONAME}" "${_lib_dir}/libgraspmc.so"
-  COMMENT "cargo build --profile ${GRASPMC_CARGO_PROFILE} --lib (graspmc ${PROJECT_VERSION})"
+  COMMENT "cargo build --profile ${GRASPMC_CARGO_PROFILE} --package graspmc --lib (graspmc ${PROJECT_VERSION})"
   USES_TERMINAL
   VERBATIM)
 add_custom_target(graspmc_cargo ALL DEPENDS "${_lib_dir}/${GRASPMC_REALNAME}" "${_lib_dir}/libgraspmc.a")

@@ -15,7 +15,7 @@ need_command cc gcc
 need_libclang
 install_missing
 
-cargo build --locked --release --bin graspmc
+cargo build --locked --release --package graspmc-cli --bin graspmc
 out=results
 args=("$@")
 for ((i = 0; i < ${#args[@]}; i++)); do

@@ -64,20 +64,37 @@ cargo fmt --all -- --check
 # takes the same profile so that the build scripts and proc macros it builds serve the tests
 # too (the dev profile optimises them, which made this step three times as long).
 step "cargo clippy (ci profile)"
-cargo clippy --locked --profile ci --all-targets -- -D warnings
+cargo clippy --locked --profile ci --workspace --all-targets -- -D warnings
+
+step "the library's dependencies: none of the command-line program's own"
+# The program's own dependencies are those cli/Cargo.toml declares other than the library and
+# the dependencies shared through the workspace; `cargo tree` of the library (what the C
+# library's build compiles) must name none of them.
+cli_own=$(awk '/^\[/ { deps = ($0 == "[dependencies]") }
+  deps && /^[A-Za-z0-9_-]+ *=/ && !/workspace *= *true/ && !/^graspmc *=/ { print $1 }' cli/Cargo.toml)
+[ -n "$cli_own" ] || { echo "error: found no dependency of its own in cli/Cargo.toml" >&2; exit 1; }
+library_tree=$(cargo tree --locked -e normal --package graspmc --prefix none --format '{p}' | cut -d' ' -f1 | sort -u)
+for dependency in $cli_own; do
+  if grep -qxF "$dependency" <<<"$library_tree"; then
+    echo "error: the library depends on $dependency, a dependency of the command-line program only:" >&2
+    cargo tree --locked -e normal --package graspmc --invert "$dependency" >&2
+    exit 1
+  fi
+done
+echo "the library's $(wc -l <<<"$library_tree") packages include none of: $(echo $cli_own)"
 
 step "Rust tests: unit, integration, header drift, and the long statistical tests (ci profile)"
 # cargo-nextest, where installed, runs the tests of all binaries side by side, so the long
 # single-threaded ones overlap (187 against 221 s on 2 cores); cargo test otherwise.
 if cargo nextest --version >/dev/null 2>&1; then
-  cargo nextest run --locked --cargo-profile ci --run-ignored all --no-fail-fast
-  cargo test --locked --profile ci --doc
+  cargo nextest run --locked --cargo-profile ci --workspace --run-ignored all --no-fail-fast
+  cargo test --locked --profile ci --package graspmc --doc
 else
-  cargo test --locked --profile ci -- --include-ignored
+  cargo test --locked --profile ci --workspace -- --include-ignored
 fi
 
 step "benchmarks and examples build (they are run by hand: cargo bench)"
-cargo build --locked --profile ci --benches --examples
+cargo build --locked --profile ci --workspace --benches --examples
 
 step "fuzzing: each cargo-fuzz target of fuzz/ for ${GRASPMC_FUZZ_SECONDS:=10} s from its seeds"
 # cargo-fuzz builds with nightly-only flags (sanitizer coverage); RUSTC_BOOTSTRAP=1 lets the

@@ -271,7 +271,7 @@ fn inspect_describes_the_bundled_gripper_and_objects() {
 #[test]
 fn inspect_writes_the_inferred_spec_of_a_real_gripper_to_edit() {
     let urdf = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/data/grippers/robotiq_2f_85/robotiq_2f_85.urdf");
+        .join("../../shared/data/grippers/robotiq_2f_85/robotiq_2f_85.urdf");
     assert!(
         urdf.is_file(),
         "the real grippers are needed at {}",
