@@ -9,27 +9,17 @@
 use std::hint::black_box;
 use std::time::Duration;
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use common::unit_vector;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use graspmc::quality::{Contact, GwsMethod, GwsParams, evaluate};
-use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 const POOL: usize = 8;
 const FRICTION: f64 = 0.5;
-
-fn unit_vector(rng: &mut ChaCha8Rng) -> Vector3<f64> {
-    loop {
-        let v = Vector3::new(
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-        );
-        if (0.1..=1.0).contains(&v.norm()) {
-            return v.normalize();
-        }
-    }
-}
 
 /// Contacts on a unit sphere with inward normals tilted by up to ~17°; with `cap` all points
 /// lie within 60° of +z (normals pushing down), which is rarely force closure.

@@ -1,12 +1,12 @@
 //! The bundled pitcher, pan and plate: closed, outward, one piece, not self-intersecting, of the
 //! documented size, and solid where the geometry says so.
 
-mod mesh_support;
+mod common;
 
+use common::assert_close;
 use graspmc::assets::{self, Resolution};
 use graspmc::geometry::TriangleMesh;
 use graspmc::object::{GraspObject, ObjectOptions};
-use mesh_support::ScratchDir;
 use nalgebra::Vector3;
 use parry3d_f64::bounding_volume::Aabb;
 
@@ -68,13 +68,6 @@ fn assert_sound(name: &str, mesh: &TriangleMesh) {
         "{name}: no duplicate vertex, no degenerate triangle"
     );
     assert_eq!(self_intersections(mesh), 0, "{name}");
-}
-
-fn assert_close(name: &str, value: f64, expected: f64, tolerance: f64) {
-    assert!(
-        (value - expected).abs() <= tolerance,
-        "{name}: {value} vs {expected} ± {tolerance}"
-    );
 }
 
 fn check_points(name: &str, mesh: TriangleMesh, inside: &[[f64; 3]], outside: &[[f64; 3]]) {
@@ -251,7 +244,7 @@ fn coarse_and_fine_resolutions_are_sound_too() {
 
 #[test]
 fn the_meshes_are_written_as_obj_files_that_load_back() {
-    let dir = ScratchDir::new("assets_write_meshes");
+    let dir = tempfile::tempdir().unwrap();
     let written = assets::write_meshes(dir.path()).unwrap();
     let names: Vec<_> = written
         .iter()

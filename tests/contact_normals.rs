@@ -4,8 +4,8 @@
 //! pitcher and the bundled objects, every contact normal agrees with the object's surface and
 //! ε does not jump when the pose moves by 1e-12 m.
 
+mod common;
 mod contact_support;
-mod mesh_support;
 
 use std::sync::Arc;
 
@@ -18,14 +18,15 @@ use nalgebra::{UnitQuaternion, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+use common::{cube, shared_data};
 use contact_support::{
     mesh_finger_gripper, poses_near_surface, random_unit, real_gripper, surface_agreement,
 };
-use mesh_support::{ScratchDir, cube, shared_data};
 
-/// The mesh-finger gripper at the identity on `object`.
+/// The mesh-finger gripper (written to a temporary folder named after `test`) at the identity
+/// on `object`.
 fn grasp_with_mesh_fingers(test: &str, object: Arc<GraspObject>) -> (BuiltinEvaluator, GraspEvaluation) {
-    let scratch = ScratchDir::new(test);
+    let scratch = tempfile::Builder::new().prefix(test).tempdir().unwrap();
     let evaluator =
         BuiltinEvaluator::new(mesh_finger_gripper(&scratch), object, BuiltinOptions::default()).unwrap();
     let result = evaluator.evaluate(&Pose::identity()).unwrap();

@@ -4,7 +4,7 @@
 //! with quality callbacks, how the search covers the surface, when it is exhausted, what it
 //! counts, and how it is cancelled.
 
-mod mesh_support;
+mod common;
 
 use std::ops::ControlFlow;
 use std::sync::Arc;
@@ -21,7 +21,7 @@ use nalgebra::Vector3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use mesh_support::shared_data;
+use common::shared_data;
 
 /// Five demonstrations of `object` by `gripper`, each valid when evaluated again, 2 cm apart.
 fn five_demonstrations(name: &str, gripper: Gripper, object: GraspObject, seed: u64) {

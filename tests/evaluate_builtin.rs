@@ -1,7 +1,7 @@
 //! The built-in evaluator on shapes whose answer is known by hand (a box-finger gripper on a
 //! cube), its invariances, its thread safety, and the Franka hand on real objects.
 
-mod mesh_support;
+mod common;
 
 use std::path::Path;
 use std::sync::Arc;
@@ -16,7 +16,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use mesh_support::{cube, shared_data};
+use common::{assert_close, cube, shared_data};
 
 /// A parallel-jaw gripper of boxes: a palm 2 cm thick below, two fingers 2 × 1 × 5 cm whose
 /// inner faces sit at y = ±(joint value), 5 cm apart each side when open, closing to 0. The
@@ -142,11 +142,11 @@ fn moving_gripper_and_object_together_changes_nothing() {
         let a = here.evaluate(&grasp).unwrap();
         let b = there.evaluate(&placement.compose(&grasp)).unwrap();
         assert_eq!(a.status, b.status);
-        assert!(
-            (a.quality - b.quality).abs() <= 1e-9 * a.quality.max(1e-12),
-            "{} vs {}",
+        assert_close(
+            "quality of the moved scene",
+            b.quality,
             a.quality,
-            b.quality
+            1e-9 * a.quality.max(1e-12),
         );
         for (x, y) in a.joint_values.iter().zip(&b.joint_values) {
             assert!((x - y).abs() < 1e-9);

@@ -3,13 +3,14 @@
 //! close a finger away from the others, or leave a link moved by two fingers, are refused with
 //! messages naming the spec file, the line, the finger and the joint.
 
-mod mesh_support;
+mod common;
 
 use std::path::{Path, PathBuf};
 
+use common::{GRIPPERS, required_shared_data};
 use graspmc::gripper::{GraspSpec, Gripper, GripperError, GripperModel, UrdfOptions};
-use mesh_support::{GRIPPERS, ScratchDir, required_shared_data};
 use nalgebra::Vector3;
+use tempfile::TempDir;
 
 fn urdf_path(name: &str) -> PathBuf {
     required_shared_data()
@@ -180,8 +181,8 @@ fn inferred_specs_round_trip_through_toml() {
     }
 }
 
-fn write_spec(scratch: &ScratchDir, file: &str, text: &str) -> (PathBuf, GripperError) {
-    let path = scratch.join(file);
+fn write_spec(scratch: &TempDir, file: &str, text: &str) -> (PathBuf, GripperError) {
+    let path = scratch.path().join(file);
     std::fs::write(&path, text).unwrap();
     let spec = GraspSpec::from_toml_file(&path).unwrap();
     let error = load("franka_hand", Some(spec)).expect_err("the spec is refused");
@@ -192,7 +193,7 @@ const FRANKA_HEAD: &str = "frame_link = \"fr3_hand_tcp\"\n\n[[finger]]\nname = \
 
 #[test]
 fn a_finger_closing_away_is_refused_naming_the_file_line_finger_and_joint() {
-    let scratch = ScratchDir::new("spec-away");
+    let scratch = tempfile::tempdir().unwrap();
     let text = format!(
         "{FRANKA_HEAD}[[finger]]\nname = \"right\"\njoints = [\n  {{ joint = \"fr3_finger_joint2\", open = 0.0, closed = 0.04 }},\n]\n"
     );
@@ -209,9 +210,9 @@ fn a_finger_closing_away_is_refused_naming_the_file_line_finger_and_joint() {
 fn a_link_moved_by_two_fingers_is_refused_naming_the_mimic_joint() {
     // The Robotiq 2F-85 with the right inner finger's joint (a mimic of the left finger's
     // driver) left out of the right finger: closing the left finger would move it.
-    let scratch = ScratchDir::new("spec-two");
+    let scratch = tempfile::tempdir().unwrap();
     let text = "frame_link = \"robotiq_arg2f_base_link\"\n\n[[finger]]\nname = \"left\"\njoints = [\n  { joint = \"finger_joint\", open = 0.0, closed = 0.8 },\n]\n\n[[finger]]\nname = \"right\"\njoints = [\n  { joint = \"right_outer_knuckle_joint\", open = 0.0, closed = 0.8 },\n  { joint = \"right_inner_knuckle_joint\", open = 0.0, closed = 0.8 },\n]\n";
-    let path = scratch.join("two.toml");
+    let path = scratch.path().join("two.toml");
     std::fs::write(&path, text).unwrap();
     let spec = GraspSpec::from_toml_file(&path).unwrap();
     let error = load("robotiq_2f_85", Some(spec)).expect_err("the spec is refused");
@@ -225,7 +226,7 @@ fn a_link_moved_by_two_fingers_is_refused_naming_the_mimic_joint() {
 
 #[test]
 fn spec_file_errors_name_the_file_the_line_and_the_finger() {
-    let scratch = ScratchDir::new("spec-lines");
+    let scratch = tempfile::tempdir().unwrap();
     let text = format!(
         "{FRANKA_HEAD}[[finger]]\nname = \"right\"\njoints = [\n  {{ joint = \"fr3_finger_joint2\", open = 0.04, closed = 0.0 }},\n  {{ joint = \"no_such_joint\", open = 0.0, closed = 1.0 }},\n]\n"
     );
@@ -235,7 +236,7 @@ fn spec_file_errors_name_the_file_the_line_and_the_finger() {
     assert!(message.contains("line 11, finger `right`"), "{message}");
     assert!(message.contains("unknown joint `no_such_joint`"), "{message}");
     // A malformed file: the line of the fault.
-    let broken = scratch.join("broken.toml");
+    let broken = scratch.path().join("broken.toml");
     std::fs::write(
         &broken,
         "frame_link = \"fr3_hand_tcp\"\n\n[[finger]]\nname = left\n",

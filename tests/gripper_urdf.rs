@@ -1,11 +1,11 @@
 //! Loading grippers from URDF: the eight real grippers of ../shared/data, kinematics checked by
 //! hand, grasp specs, and clear errors for broken descriptions.
 
-mod mesh_support;
+mod common;
 
 use std::path::{Path, PathBuf};
 
-use mesh_support::{GRIPPERS, ScratchDir, shared_data};
+use common::{GRIPPERS, shared_data};
 
 use graspmc::gripper::{
     CollisionGeometry, GraspSpec, Gripper, GripperErrorKind, GripperModel, JointKind, UrdfOptions,
@@ -228,7 +228,7 @@ fn mesh_uris_resolve_against_the_folder_and_search_paths() {
 
 #[test]
 fn broken_descriptions_get_errors_naming_the_file_and_element() {
-    let scratch = ScratchDir::new("broken_urdf");
+    let scratch = tempfile::tempdir().unwrap();
     let base = scratch.path().to_path_buf();
     let missing = load(
         &with_geometry(r#"<mesh filename="meshes/none.stl"/>"#),

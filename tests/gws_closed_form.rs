@@ -2,6 +2,9 @@
 //! edge cases (two contacts, origin on the boundary, soft fingers, errors, diagnostics).
 //! Each case runs both methods: the fast path and the full Qhull hull.
 
+mod common;
+
+use common::{assert_close, unit_vector};
 use graspmc::quality::{
     Contact, GwsError, GwsMethod, GwsParams, GwsPath, GwsResult, Wrench, evaluate, primitive_wrenches,
 };
@@ -46,24 +49,9 @@ fn both(contacts: &[Contact], params: &GwsParams) -> (GwsResult, GwsResult) {
     (fast, hull)
 }
 
-fn assert_close(actual: f64, expected: f64, what: &str) {
-    assert!(
-        (actual - expected).abs() <= 1e-12 * expected.abs(),
-        "{what}: {actual} vs expected {expected}"
-    );
-}
-
-fn random_unit(rng: &mut ChaCha8Rng) -> Vector3<f64> {
-    loop {
-        let v = Vector3::new(
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-        );
-        if (0.1..=1.0).contains(&v.norm()) {
-            return v.normalize();
-        }
-    }
+/// Fails, naming `what`, unless `actual` is within 1e-12 relative of `expected`.
+fn assert_close_relative(what: &str, actual: f64, expected: f64) {
+    assert_close(what, actual, expected, 1e-12 * expected.abs());
 }
 
 /// Two point contacts never give force closure, whatever μ: every force through p1 or p2
@@ -81,8 +69,8 @@ fn two_point_contacts_never_give_force_closure() {
         pairs.push(
             (0..2)
                 .map(|_| {
-                    let d = random_unit(&mut rng);
-                    Contact::new(d, (-d + random_unit(&mut rng) * 0.3).normalize())
+                    let d = unit_vector(&mut rng);
+                    Contact::new(d, (-d + unit_vector(&mut rng) * 0.3).normalize())
                 })
                 .collect(),
         );
@@ -126,8 +114,8 @@ fn symmetric_six_contact_sphere_grasp() {
         ] {
             let (fast, hull) = both(&contacts, &params(friction, cone_edges));
             assert!(fast.force_closure && hull.force_closure);
-            assert_close(fast.epsilon, friction * factor, "fast ε");
-            assert_close(hull.epsilon, friction * factor, "qhull ε");
+            assert_close_relative("fast ε", fast.epsilon, friction * factor);
+            assert_close_relative("qhull ε", hull.epsilon, friction * factor);
         }
     }
 }
@@ -169,7 +157,7 @@ fn six_contact_sphere_value_by_exhaustive_facet_enumeration() {
         }
     }
     assert!(facets > 100, "{facets} facet simplices");
-    assert_close(best, 0.5 / 3f64.sqrt(), "enumerated ε");
+    assert_close_relative("enumerated ε", best, 0.5 / 3f64.sqrt());
 }
 
 /// Solves `⟨a, p_k⟩ = 1` for six points with nalgebra's LU (independent of the crate's own
@@ -209,10 +197,10 @@ fn frictionless_cube_grasp() {
         };
         let (fast, hull) = both(&contacts, &p);
         let expected = (1.0f64).min(a / rho) / 3f64.sqrt();
-        assert_close(fast.epsilon, expected, "fast ε");
-        assert_close(hull.epsilon, expected, "qhull ε");
+        assert_close_relative("fast ε", fast.epsilon, expected);
+        assert_close_relative("qhull ε", hull.epsilon, expected);
         let stats = hull.hull.expect("qhull statistics");
-        assert_close(stats.volume, 8.0 / 720.0 * (4.0 * a / rho).powi(3), "volume");
+        assert_close_relative("volume", stats.volume, 8.0 / 720.0 * (4.0 * a / rho).powi(3));
         assert_eq!(stats.facet_count, 64);
     }
 }
@@ -275,14 +263,14 @@ fn soft_fingers_off_is_the_plain_contract_and_on_adds_two_wrenches() {
     for _ in 0..50 {
         let contacts: Vec<Contact> = (0..rng.random_range(1..=6))
             .map(|_| {
-                let d = random_unit(&mut rng);
-                Contact::new(d * rng.random_range(0.5..2.0), random_unit(&mut rng))
+                let d = unit_vector(&mut rng);
+                Contact::new(d * rng.random_range(0.5..2.0), unit_vector(&mut rng))
             })
             .collect();
         let plain = GwsParams {
             friction: rng.random_range(0.01..1.5),
             cone_edges: rng.random_range(3..=12),
-            torque_reference: random_unit(&mut rng) * 0.2,
+            torque_reference: unit_vector(&mut rng) * 0.2,
             torque_scale: rng.random_range(0.3..3.0),
             ..GwsParams::default()
         };

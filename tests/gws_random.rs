@@ -2,6 +2,9 @@
 //! Qhull hull, the force-closure verdict against an independent LP, monotonicity in μ, and
 //! invariance under rigid motions and scaling. Every test seeds its own generator.
 
+mod common;
+
+use common::{assert_close, unit_vector};
 use graspmc::quality::{Contact, GwsMethod, GwsParams, GwsPath, GwsResult, evaluate, primitive_wrenches};
 use microlp::{ComparisonOp, OptimizationDirection, Problem};
 use nalgebra::{Rotation3, Vector3};
@@ -15,20 +18,6 @@ use rand_chacha::ChaCha8Rng;
 struct RandomGrasp {
     contacts: Vec<Contact>,
     params: GwsParams,
-}
-
-fn unit_vector(rng: &mut ChaCha8Rng) -> Vector3<f64> {
-    loop {
-        let v = Vector3::new(
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-        );
-        let n = v.norm();
-        if n > 0.1 && n <= 1.0 {
-            return v / n;
-        }
-    }
 }
 
 fn random_grasp(rng: &mut ChaCha8Rng) -> RandomGrasp {
@@ -322,11 +311,11 @@ fn epsilon_is_invariant_under_rigid_motion() {
         let after_motion = moved(&grasp, &rotation, &translation);
         let after = evaluate(&after_motion.contacts, &after_motion.params).unwrap();
         assert_eq!(before.force_closure, after.force_closure, "{before:?} {after:?}");
-        assert!(
-            (before.epsilon - after.epsilon).abs() <= 1e-9 * before.epsilon.max(1e-12),
-            "ε {} became {}",
+        assert_close(
+            "ε after the motion",
+            after.epsilon,
             before.epsilon,
-            after.epsilon
+            1e-9 * before.epsilon.max(1e-12),
         );
         closures += usize::from(before.force_closure);
         checked += 1;
@@ -356,11 +345,11 @@ fn epsilon_is_invariant_under_scaling_with_torque_scale() {
         let before = evaluate(&grasp.contacts, &grasp.params).unwrap();
         let after = evaluate(&scaled, &params).unwrap();
         assert_eq!(before.force_closure, after.force_closure);
-        assert!(
-            (before.epsilon - after.epsilon).abs() <= 1e-9 * before.epsilon.max(1e-12),
-            "scale {s}: ε {} became {}",
+        assert_close(
+            &format!("ε after scaling by {s}"),
+            after.epsilon,
             before.epsilon,
-            after.epsilon
+            1e-9 * before.epsilon.max(1e-12),
         );
         closures += usize::from(before.force_closure);
     }

@@ -2,8 +2,8 @@
 //! and contacts of the evaluation the learner made of it: learning on a gripper whose fingers
 //! are triangle meshes, on the bundled pitcher.
 
+mod common;
 mod contact_support;
-mod mesh_support;
 
 use std::ops::ControlFlow;
 use std::sync::{Arc, Mutex};
@@ -19,7 +19,6 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use contact_support::mesh_finger_gripper;
-use mesh_support::ScratchDir;
 
 /// The built-in evaluator, keeping every evaluation it made with its pose.
 struct Recording {
@@ -40,7 +39,7 @@ impl GraspEvaluator for Recording {
 
 #[test]
 fn learned_grasps_reevaluate_to_exactly_what_the_learner_saw() {
-    let scratch = ScratchDir::new("learned-grasps");
+    let scratch = tempfile::tempdir().unwrap();
     let gripper = mesh_finger_gripper(&scratch);
     let object =
         Arc::new(GraspObject::from_mesh(graspmc::assets::pitcher(), &ObjectOptions::default()).unwrap());

@@ -1,13 +1,14 @@
 //! Loading real and hand-made mesh files: welding, scale, formats, and every kind of bad input.
 
-mod mesh_support;
+mod common;
 
 use std::path::Path;
 use std::time::{Duration, Instant};
 
+use common::shared_data;
 use graspmc::geometry::{MeshErrorKind, TriangleMesh};
-use mesh_support::{ScratchDir, shared_data};
 use nalgebra::Vector3;
+use tempfile::TempDir;
 
 fn unit() -> Vector3<f64> {
     Vector3::repeat(1.0)
@@ -45,8 +46,8 @@ const TETRAHEDRON: [[[f32; 3]; 3]; 4] = [
     [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
 ];
 
-fn load_error(dir: &ScratchDir, name: &str, bytes: &[u8]) -> String {
-    let path = dir.join(name);
+fn load_error(dir: &TempDir, name: &str, bytes: &[u8]) -> String {
+    let path = dir.path().join(name);
     std::fs::write(&path, bytes).unwrap();
     let started = Instant::now();
     let error = TriangleMesh::load(&path, unit()).expect_err(name);
@@ -181,7 +182,7 @@ fn a_robotiq_collada_mesh_in_millimetres_is_scaled_to_metres() {
 
 #[test]
 fn ascii_and_binary_stl_give_the_same_welded_tetrahedron() {
-    let dir = ScratchDir::new("ascii_and_binary_stl");
+    let dir = tempfile::tempdir().unwrap();
     let mut ascii = String::from("solid tetrahedron\n");
     for corners in TETRAHEDRON {
         ascii.push_str("  facet normal 0 0 0\n    outer loop\n");
@@ -191,9 +192,9 @@ fn ascii_and_binary_stl_give_the_same_welded_tetrahedron() {
         ascii.push_str("    endloop\n  endfacet\n");
     }
     ascii.push_str("endsolid tetrahedron\n");
-    let ascii_path = dir.join("tetrahedron.STL");
+    let ascii_path = dir.path().join("tetrahedron.STL");
     std::fs::write(&ascii_path, ascii).unwrap();
-    let binary_path = dir.join("tetrahedron_binary.stl");
+    let binary_path = dir.path().join("tetrahedron_binary.stl");
     std::fs::write(&binary_path, binary_stl(4, &TETRAHEDRON)).unwrap();
     let from_ascii = TriangleMesh::load(&ascii_path, unit()).unwrap();
     let from_binary = TriangleMesh::load(&binary_path, unit()).unwrap();
@@ -208,8 +209,8 @@ fn ascii_and_binary_stl_give_the_same_welded_tetrahedron() {
 
 #[test]
 fn a_negative_scale_mirrors_and_keeps_the_mesh_outward() {
-    let dir = ScratchDir::new("negative_scale");
-    let path = dir.join("tetrahedron.stl");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("tetrahedron.stl");
     std::fs::write(&path, binary_stl(4, &TETRAHEDRON)).unwrap();
     let mirrored = TriangleMesh::load(&path, Vector3::new(-2.0, 1.0, 1.0)).unwrap();
     assert!((mirrored.signed_volume() - 2.0 / 6.0).abs() < 1e-12);
@@ -219,8 +220,8 @@ fn a_negative_scale_mirrors_and_keeps_the_mesh_outward() {
 
 #[test]
 fn an_obj_with_colours_and_missing_materials_loads() {
-    let dir = ScratchDir::new("obj_colours");
-    let path = dir.join("coloured.obj");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("coloured.obj");
     // Materials are never read, not even an endless one.
     let text = "mtllib ./missing.mtl\nmtllib ../../../../../../../dev/zero\nv 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nv 0 0 1 1 1 1\n\
                 usemtl nowhere\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
@@ -245,20 +246,20 @@ fn a_missing_file_names_the_path_and_the_system_reason() {
 
 #[test]
 fn a_directory_and_an_unknown_extension_are_refused() {
-    let dir = ScratchDir::new("directory_and_extension");
-    let folder = dir.join("looks_like.stl");
+    let dir = tempfile::tempdir().unwrap();
+    let folder = dir.path().join("looks_like.stl");
     std::fs::create_dir(&folder).unwrap();
     let error = TriangleMesh::load(&folder, unit()).unwrap_err();
     assert!(error.to_string().contains("not a regular file"), "{error}");
     // A device behind a mesh-like name would never end: only regular files are read.
     #[cfg(unix)]
     {
-        let endless = dir.join("endless.stl");
+        let endless = dir.path().join("endless.stl");
         std::os::unix::fs::symlink("/dev/zero", &endless).unwrap();
         let error = TriangleMesh::load(&endless, unit()).unwrap_err();
         assert!(error.to_string().contains("not a regular file"), "{error}");
     }
-    let ply = dir.join("model.ply");
+    let ply = dir.path().join("model.ply");
     std::fs::write(&ply, "ply\n").unwrap();
     let error = TriangleMesh::load(&ply, unit()).unwrap_err();
     assert!(error.to_string().contains("`.ply`"), "{error}");
@@ -266,7 +267,7 @@ fn a_directory_and_an_unknown_extension_are_refused() {
 
 #[test]
 fn hostile_stl_files_fail_fast_with_clear_errors() {
-    let dir = ScratchDir::new("hostile_stl");
+    let dir = tempfile::tempdir().unwrap();
     // A header announcing a billion triangles in a 134-byte file.
     let message = load_error(&dir, "billion.stl", &binary_stl(1_000_000_000, &TETRAHEDRON[..1]));
     assert!(message.contains("1000000000 triangles"), "{message}");
@@ -296,7 +297,7 @@ fn hostile_stl_files_fail_fast_with_clear_errors() {
 
 #[test]
 fn nan_and_infinite_coordinates_are_errors() {
-    let dir = ScratchDir::new("nan_coordinates");
+    let dir = tempfile::tempdir().unwrap();
     let mut triangles = TETRAHEDRON;
     triangles[2][1][0] = f32::NAN;
     let message = load_error(&dir, "nan.stl", &binary_stl(4, &triangles));
@@ -306,7 +307,7 @@ fn nan_and_infinite_coordinates_are_errors() {
     let message = load_error(&dir, "nan.obj", b"v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
     assert!(message.contains("NaN") || message.contains("float"), "{message}");
     // Finite in the file, infinite once scaled.
-    let path = dir.join("large.stl");
+    let path = dir.path().join("large.stl");
     let large = TETRAHEDRON.map(|t| t.map(|v| v.map(|c| 10.0 * c)));
     std::fs::write(&path, binary_stl(4, &large)).unwrap();
     let error = TriangleMesh::load(&path, Vector3::repeat(1e308)).unwrap_err();
@@ -318,7 +319,7 @@ fn nan_and_infinite_coordinates_are_errors() {
 
 #[test]
 fn bad_obj_files_are_errors() {
-    let dir = ScratchDir::new("bad_obj");
+    let dir = tempfile::tempdir().unwrap();
     let message = load_error(&dir, "out_of_range.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
     assert!(message.contains("out of bounds"), "{message}");
     load_error(&dir, "no_faces.obj", b"v 0 0 0\nv 1 0 0\n");
@@ -328,7 +329,7 @@ fn bad_obj_files_are_errors() {
 
 #[test]
 fn hostile_collada_files_are_errors_not_aborts_or_panics() {
-    let dir = ScratchDir::new("hostile_collada");
+    let dir = tempfile::tempdir().unwrap();
     let document = |body: &str| {
         format!(
             r##"<?xml version="1.0"?><COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1"><library_geometries><geometry id="g"><mesh>{body}</mesh></geometry></library_geometries><library_visual_scenes><visual_scene id="s"><node><instance_geometry url="#g"/></node></visual_scene></library_visual_scenes><scene><instance_visual_scene url="#s"/></scene></COLLADA>"##
@@ -345,7 +346,7 @@ fn hostile_collada_files_are_errors_not_aborts_or_panics() {
         )
     };
     let valid = document(&(positions("9", "3") + &triangles("v", "0 1 2")));
-    let path = dir.join("valid.dae");
+    let path = dir.path().join("valid.dae");
     std::fs::write(&path, &valid).unwrap();
     assert_eq!(TriangleMesh::load(&path, unit()).unwrap().triangles().len(), 1);
 

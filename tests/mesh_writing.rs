@@ -1,9 +1,9 @@
 //! Writing OBJ and STL: the text format, exact round trips through the loader, atomic saves.
 
-mod mesh_support;
+mod common;
 
+use common::shared_data;
 use graspmc::geometry::{MeshErrorKind, TriangleMesh};
-use mesh_support::{ScratchDir, shared_data};
 use nalgebra::Vector3;
 
 fn unit() -> Vector3<f64> {
@@ -32,10 +32,10 @@ fn obj_text_has_vertices_then_one_based_faces() {
 fn the_ycb_pitcher_round_trips_exactly_through_obj_and_stl() {
     let Some(data) = shared_data() else { return };
     let pitcher = TriangleMesh::load(&data.join("objects/019_pitcher_base.obj"), unit()).unwrap();
-    let dir = ScratchDir::new("round_trip_pitcher");
+    let dir = tempfile::tempdir().unwrap();
     // Its coordinates came from f32, so writing and reading them again loses nothing.
     for name in ["pitcher.obj", "pitcher.stl"] {
-        let path = dir.join(name);
+        let path = dir.path().join(name);
         if name.ends_with(".obj") {
             pitcher.save_obj(&path).unwrap();
         } else {
@@ -48,8 +48,8 @@ fn the_ycb_pitcher_round_trips_exactly_through_obj_and_stl() {
 
 #[test]
 fn saving_is_atomic_and_replaces_an_existing_file() {
-    let dir = ScratchDir::new("atomic_save");
-    let path = dir.join("mesh.obj");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("mesh.obj");
     std::fs::write(&path, "old content").unwrap();
     tetrahedron().save_obj(&path).unwrap();
     assert_eq!(
@@ -65,8 +65,8 @@ fn saving_is_atomic_and_replaces_an_existing_file() {
 
 #[test]
 fn saving_into_a_missing_folder_fails_naming_the_file() {
-    let dir = ScratchDir::new("save_missing_folder");
-    let path = dir.join("no/such/folder/mesh.stl");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("no/such/folder/mesh.stl");
     let error = tetrahedron().save_stl(&path).unwrap_err();
     assert!(matches!(error.kind(), MeshErrorKind::Write(_)));
     assert!(error.to_string().contains("no/such/folder/mesh.stl"), "{error}");

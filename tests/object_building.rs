@@ -1,27 +1,20 @@
 //! Building grasp objects: mass properties against hand values and parry's, warnings for the
 //! meshes that are accepted with reservations, errors for those that are not, thread sharing.
 
-mod mesh_support;
+mod common;
 
 use std::sync::Arc;
 
+use common::{cube_mesh, shared_data};
 use graspmc::geometry::{TriangleMesh, from_parry_vector};
 use graspmc::object::{GraspObject, ObjectError, ObjectOptions};
-use mesh_support::shared_data;
+use graspmc::pose::Pose;
 use nalgebra::Vector3;
 use parry3d_f64::shape::{Shape, TriMeshFlags};
 
-/// The cube [0, side]³ as 8 vertices and 12 outward triangles.
+/// The cube [0, side]³ as 8 vertices and 12 outward triangles, the first two its bottom face.
 fn cube(side: f64) -> TriangleMesh {
-    let vertices: Vec<f64> = (0..8)
-        .flat_map(|i| [(i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64])
-        .map(|c| c * side)
-        .collect();
-    let indices = [
-        0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4, 2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1,
-        7, 5,
-    ];
-    TriangleMesh::from_arrays(&vertices, &indices).unwrap()
+    cube_mesh(side, &Pose::from_translation(Vector3::repeat(side / 2.0)))
 }
 
 /// parry's mesh is index for index the object's.

@@ -1,24 +1,18 @@
 //! Seeded property tests of the pose maths: round trips, q/−q invariance, associativity and the
 //! chart identity `Log(x⁻¹ (x ⊕ δ)) = δ`.
 
+mod common;
+
+use common::random_pose;
 use graspmc::pose::{ChartVector, Pose, TranslationWeight, exp_rotation};
-use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 const CASES: usize = 2000;
 
-fn random_pose(rng: &mut ChaCha8Rng) -> Pose {
-    let position = Vector3::from_fn(|_, _| rng.random_range(-2.0..2.0));
-    // Normalised Gaussian-ish quaternion: uniform on S³ up to the sign choice.
-    let q = Quaternion::new(
-        rng.random_range(-1.0..1.0),
-        rng.random_range(-1.0..1.0),
-        rng.random_range(-1.0..1.0),
-        rng.random_range(-1.0..1.0),
-    );
-    Pose::new(position, UnitQuaternion::new_normalize(q))
-}
+/// How far from the origin the random poses' positions reach (metres).
+const SPREAD: f64 = 2.0;
 
 fn assert_same_pose(a: &Pose, b: &Pose, tolerance: f64) {
     assert!((a.position() - b.position()).norm() < tolerance, "{a:?} vs {b:?}");
@@ -35,7 +29,7 @@ fn assert_same_pose(a: &Pose, b: &Pose, tolerance: f64) {
 fn matrix_and_dual_quaternion_round_trips() {
     let mut rng = ChaCha8Rng::seed_from_u64(101);
     for _ in 0..CASES {
-        let pose = random_pose(&mut rng);
+        let pose = random_pose(&mut rng, SPREAD);
         assert_same_pose(
             &Pose::try_from_homogeneous(&pose.to_homogeneous()).unwrap(),
             &pose,
@@ -56,7 +50,7 @@ fn a_negated_quaternion_is_the_same_rotation() {
     let mut rng = ChaCha8Rng::seed_from_u64(102);
     let weight = TranslationWeight::default();
     for _ in 0..CASES {
-        let (a, b) = (random_pose(&mut rng), random_pose(&mut rng));
+        let (a, b) = (random_pose(&mut rng, SPREAD), random_pose(&mut rng, SPREAD));
         let flipped = Pose::new(
             *a.position(),
             UnitQuaternion::new_unchecked(-*a.orientation().quaternion()),
@@ -74,9 +68,9 @@ fn composition_is_associative_and_inverse_cancels() {
     let mut rng = ChaCha8Rng::seed_from_u64(103);
     for _ in 0..CASES {
         let (a, b, c) = (
-            random_pose(&mut rng),
-            random_pose(&mut rng),
-            random_pose(&mut rng),
+            random_pose(&mut rng, SPREAD),
+            random_pose(&mut rng, SPREAD),
+            random_pose(&mut rng, SPREAD),
         );
         assert_same_pose(&a.compose(&b).compose(&c), &a.compose(&b.compose(&c)), 1e-12);
         assert_same_pose(&a.compose(&a.inverse()), &Pose::identity(), 1e-12);
@@ -89,7 +83,7 @@ fn composition_is_associative_and_inverse_cancels() {
 fn the_chart_inverts_its_retraction() {
     let mut rng = ChaCha8Rng::seed_from_u64(104);
     for _ in 0..CASES {
-        let x = random_pose(&mut rng);
+        let x = random_pose(&mut rng, SPREAD);
         let mut delta = ChartVector::from_fn(|_, _| rng.random_range(-1.0..1.0));
         // Rotation parts of norm up to just below π.
         let rotation_norm = rng.random_range(0.0..std::f64::consts::PI - 1e-3);

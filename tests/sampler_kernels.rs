@@ -1,11 +1,14 @@
 //! The kernels' chart gradients against central finite differences, and the reversibility of
 //! the Kameleon proposal on both spaces (the reverse of `x* = x ⊕ δ` is exactly `−δ`).
 
+mod common;
+
+use common::random_pose;
 use graspmc::kernel::{DualQuaternionKernel, GaussianKernel, Kernel};
-use graspmc::pose::{Pose, TranslationWeight};
+use graspmc::pose::TranslationWeight;
 use graspmc::sampler::Kameleon;
 use graspmc::space::{EuclideanSpace, PoseSpace, StateSpace, Tangent};
-use nalgebra::{DVector, Quaternion, UnitQuaternion, Vector3};
+use nalgebra::DVector;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -43,12 +46,6 @@ fn assert_gradient<S: StateSpace, K: Kernel<S::Point>>(space: &S, kernel: &K, x:
             "analytic {analytic:?} vs numeric {numeric:?}"
         );
     }
-}
-
-fn random_pose(rng: &mut ChaCha8Rng, spread: f64) -> Pose {
-    let position = Vector3::from_fn(|_, _| rng.random_range(-spread..spread));
-    let q = Quaternion::from(nalgebra::Vector4::from_fn(|_, _| rng.random_range(-1.0..1.0)));
-    Pose::new(position, UnitQuaternion::new_normalize(q))
 }
 
 #[test]

@@ -2,7 +2,6 @@
 //! proposals. Shared by `benches/evaluate.rs`, `examples/fast_vs_exact.rs` and
 //! `tests/evaluate_fast_geometry.rs`.
 
-use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use graspmc::evaluate::{Demonstration, DemonstrationOptions};
@@ -21,11 +20,10 @@ pub const REAL_GRIPPERS: [(&str, bool); 5] = [
     ("schunk_sdh", true),
 ];
 
-/// ../shared/data, if it is there.
-pub fn shared_data() -> Option<PathBuf> {
-    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data");
-    data.is_dir().then_some(data)
-}
+#[path = "shared_data.rs"]
+mod shared_data;
+
+pub use shared_data::shared_data;
 
 /// The gripper `name` of ../shared/data with its inferred spec; `None` without the data.
 pub fn real_gripper(name: &str) -> Option<Arc<Gripper>> {

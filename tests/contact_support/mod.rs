@@ -17,7 +17,7 @@ use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::query::PointQuery;
 use rand::{Rng, RngExt};
 
-use crate::mesh_support::ScratchDir;
+use tempfile::TempDir;
 
 /// The gripper `name` of the shared data (`grippers/<name>/<name>.urdf`) with its grasp spec
 /// `tests/data/specs/<name>.toml`.
@@ -168,7 +168,7 @@ const BOX_GRIPPER: &str = include_str!("../../ffi-tests/data/box_gripper.urdf");
 /// The box gripper with fingers that are triangle meshes of the same boxes, each face a grid of
 /// 4 × 4 squares, the pad (the face y = 0 of the finger's frame) listed last: a normal taken
 /// from the wrong triangle of the mesh is not the pad's.
-pub fn mesh_finger_gripper(scratch: &ScratchDir) -> Arc<Gripper> {
+pub fn mesh_finger_gripper(scratch: &TempDir) -> Arc<Gripper> {
     let (a, t, h) = (0.01, 0.01, 0.025);
     // (corner, u, v) of each face, u × v outward.
     let faces = [
@@ -199,14 +199,18 @@ pub fn mesh_finger_gripper(scratch: &ScratchDir) -> Arc<Gripper> {
         }
         vertex_count += (N + 1) * (N + 1);
     }
-    std::fs::write(scratch.join("finger.obj"), obj).unwrap();
+    std::fs::write(scratch.path().join("finger.obj"), obj).unwrap();
     let box_finger = r#"<origin xyz="0 0.005 0"/><geometry><box size="0.02 0.01 0.05"/></geometry>"#;
     assert_eq!(BOX_GRIPPER.matches(box_finger).count(), 2);
     let urdf = BOX_GRIPPER.replace(
         box_finger,
         r#"<geometry><mesh filename="finger.obj"/></geometry>"#,
     );
-    std::fs::write(scratch.join("mesh_gripper.urdf"), urdf).unwrap();
-    let gripper = Gripper::from_urdf_file(&scratch.join("mesh_gripper.urdf"), None, &UrdfOptions::default());
+    std::fs::write(scratch.path().join("mesh_gripper.urdf"), urdf).unwrap();
+    let gripper = Gripper::from_urdf_file(
+        &scratch.path().join("mesh_gripper.urdf"),
+        None,
+        &UrdfOptions::default(),
+    );
     Arc::new(gripper.unwrap())
 }
