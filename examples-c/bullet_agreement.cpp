@@ -151,8 +151,8 @@ Verdict evaluate(const gmc_evaluator *evaluator, const gmc_pose &grasp) {
     return verdict;
   }
   gmc_bullet::check("gmc_evaluator_evaluate", status);
-  verdict.contacts.resize(std::min(verdict.result.contact_count, verdict.contacts.size()));
-  verdict.joints.resize(std::min(verdict.result.joint_count, verdict.joints.size()));
+  verdict.contacts.resize(verdict.result.contact_count);
+  verdict.joints.resize(verdict.result.joint_count);
   return verdict;
 }
 

@@ -754,21 +754,21 @@ static void bad_learner_input(void) {
   CHECK(learner == NULL);
 
   CHECK_OK(gmc_learner_new(quality_evaluator, DEMONSTRATIONS, 2, &small_learner_options, &learner));
-  CHECK_NULL(gmc_learner_run(NULL, 1, NULL, NULL), "l");
+  CHECK_NULL(gmc_learner_run(NULL, 1, NULL, NULL), "learner");
   /* An absurd run cancelled at once, then continued. */
   CHECK_REFUSED(gmc_learner_run(learner, SIZE_MAX, stop_at_once, NULL), GMC_STATUS_CANCELLED, "progress",
                 learner_works(learner));
-  CHECK_NULL(gmc_learner_grasps(NULL, grasps, 2, &count), "l");
+  CHECK_NULL(gmc_learner_grasps(NULL, grasps, 2, &count), "learner");
   CHECK_REFUSED(gmc_learner_grasps(learner, NULL, 2, &count), GMC_STATUS_NULL_POINTER, "`out`",
                 learner_works(learner));
   CHECK_REFUSED(gmc_learner_grasps(learner, grasps, 2, NULL), GMC_STATUS_NULL_POINTER, "`out_count`",
                 learner_works(learner));
-  CHECK_NULL(gmc_learner_chain(NULL, chain, 2, &count), "l");
+  CHECK_NULL(gmc_learner_chain(NULL, chain, 2, &count), "learner");
   CHECK_REFUSED(gmc_learner_chain(learner, NULL, 2, &count), GMC_STATUS_NULL_POINTER, "`out`",
                 learner_works(learner));
   CHECK_REFUSED(gmc_learner_chain(learner, chain, 2, NULL), GMC_STATUS_NULL_POINTER, "`out_count`",
                 learner_works(learner));
-  CHECK_NULL(gmc_learner_stats(NULL, &stats), "l");
+  CHECK_NULL(gmc_learner_stats(NULL, &stats), "learner");
   CHECK_REFUSED(gmc_learner_stats(learner, NULL), GMC_STATUS_NULL_POINTER, "`out`", learner_works(learner));
   stats.struct_size = 0;
   CHECK_REFUSED(gmc_learner_stats(learner, &stats), GMC_STATUS_INVALID_ARGUMENT, "struct_size",
@@ -895,7 +895,7 @@ static void bad_sampler_input(void) {
   CHECK(sampler == NULL);
 
   CHECK_OK(gmc_sampler_new_euclidean(2, START, &target, &small_sampler_options, &sampler));
-  CHECK_NULL(gmc_sampler_run(NULL, 1, samples, NULL), "s");
+  CHECK_NULL(gmc_sampler_run(NULL, 1, samples, NULL), "sampler");
   CHECK_REFUSED(gmc_sampler_run(sampler, SIZE_MAX, samples, NULL), GMC_STATUS_INVALID_ARGUMENT, "iterations",
                 sampler_works(sampler));
   stats.struct_size = 0;

@@ -3,6 +3,7 @@
  * exactly-once destroy), demonstrations, and the load errors. GMC_TEST_DATA is the folder of
  * ffi-tests/data, set by CMake. */
 #include <stdint.h>
+#include <string.h>
 
 #include "gmc_check.h"
 #include "gmc_fixtures.h"
@@ -61,9 +62,24 @@ static void builtin_evaluator(void) {
     CHECK_NEAR(contacts[i].normal[1], contacts[i].point[1] > 0 ? -1.0 : 1.0, 1e-9);
   }
   for (i = 0; i < 3; i++) CHECK(joints[i] == 0.0 || fabs(joints[i] - 0.02) < 1e-9);
-  /* A small buffer gets what fits and the full count. */
-  CHECK_OK(gmc_evaluator_evaluate(evaluator, &identity, &result, contacts, 2, NULL, 0));
-  CHECK(result.contact_count == 8);
+  /* A buffer too small for all contacts gets none of them, with the verdict and full count. */
+  {
+    gmc_contact untouched[2];
+    memset(contacts, 0xA5, sizeof contacts);
+    memcpy(untouched, contacts, sizeof untouched);
+    memset(&result, 0, sizeof result);
+    CHECK_STATUS(gmc_evaluator_evaluate(evaluator, &identity, &result, contacts, 2, NULL, 0),
+                 GMC_STATUS_BUFFER_TOO_SMALL, "argument `contacts` holds 2 contacts; 8 are needed");
+    CHECK(result.status == GMC_GRASP_VALID && result.contact_count == 8 && result.joint_count == 3);
+    CHECK(memcmp(untouched, contacts, sizeof untouched) == 0);
+    /* Likewise for the joint values, and then the contacts are not copied either. */
+    CHECK_STATUS(gmc_evaluator_evaluate(evaluator, &identity, &result, contacts, 16, joints, 2),
+                 GMC_STATUS_BUFFER_TOO_SMALL, "argument `joint_values` holds 2 joint values; 3 are needed");
+    CHECK(memcmp(untouched, contacts, sizeof untouched) == 0);
+    /* NULL with capacity 0: not wanted, the verdict alone. */
+    CHECK_OK(gmc_evaluator_evaluate(evaluator, &identity, &result, NULL, 0, NULL, 0));
+    CHECK(result.status == GMC_GRASP_VALID && result.contact_count == 8);
+  }
   {
     gmc_pose lowered = identity;
     gmc_pose away = identity;

@@ -210,12 +210,12 @@ static void bad_arguments(void) {
   CHECK(learner == NULL);
   CHECK(state.calls == 0); /* every refusal came before any evaluation */
 
-  CHECK_STATUS(gmc_learner_run(NULL, 10, NULL, NULL), GMC_STATUS_NULL_POINTER, "l");
-  CHECK_STATUS(gmc_learner_grasps(NULL, NULL, 0, &count), GMC_STATUS_NULL_POINTER, "l");
-  CHECK_STATUS(gmc_learner_chain(NULL, NULL, 0, &count), GMC_STATUS_NULL_POINTER, "l");
+  CHECK_STATUS(gmc_learner_run(NULL, 10, NULL, NULL), GMC_STATUS_NULL_POINTER, "`learner`");
+  CHECK_STATUS(gmc_learner_grasps(NULL, NULL, 0, &count), GMC_STATUS_NULL_POINTER, "`learner`");
+  CHECK_STATUS(gmc_learner_chain(NULL, NULL, 0, &count), GMC_STATUS_NULL_POINTER, "`learner`");
   memset(&stats, 0, sizeof stats);
   stats.struct_size = sizeof stats;
-  CHECK_STATUS(gmc_learner_stats(NULL, &stats), GMC_STATUS_NULL_POINTER, "l");
+  CHECK_STATUS(gmc_learner_stats(NULL, &stats), GMC_STATUS_NULL_POINTER, "`learner`");
   options = small_options(1);
   learner = make_learner(evaluator, &options);
   CHECK_STATUS(gmc_learner_stats(learner, NULL), GMC_STATUS_NULL_POINTER, "out");

@@ -204,7 +204,7 @@ static void null_arguments(void) {
                "`out` is NULL");
   CHECK(sampler == NULL);
   stats.struct_size = sizeof stats;
-  CHECK_STATUS(gmc_sampler_run(NULL, 10, NULL, &stats), GMC_STATUS_NULL_POINTER, "`s` is NULL");
+  CHECK_STATUS(gmc_sampler_run(NULL, 10, NULL, &stats), GMC_STATUS_NULL_POINTER, "`sampler` is NULL");
   gmc_sampler_free(NULL);
   CHECK(state.evaluations == 0 && state.destroyed == 0);
 }

@@ -8,8 +8,15 @@
  * - Results go through out-parameters, which are written only on success: on failure they keep
  *   what they held. An output may point to the same object as an input unless a function says
  *   otherwise.
+ * - Arrays and text out: the function writes the item count (the text's length, without the
+ *   NUL) in any case; it copies the items only when all of them fit, else it copies nothing and
+ *   returns GMC_STATUS_BUFFER_TOO_SMALL. A NULL array with capacity 0 asks for the count. The
+ *   two exceptions say so: gmc_evaluator_evaluate and gmc_demonstrate.
  * - A `const T *` argument is only read, and only during the call. Nothing the caller passes is
- *   kept or freed by graspmc unless a function says so.
+ *   kept or freed by graspmc unless a function says so. A read-only call takes its handle
+ *   `const`.
+ * - The rules in full, with the units, frames and the grasp quality contract: docs/design.md
+ *   in the graspmc sources.
  * - Objects graspmc allocates come from a gmc_<object>_new or _load function and go back
  *   through the matching gmc_<object>_free, which accepts NULL. Never release them with free().
  * - Caller-filled structs begin with `uint32_t struct_size`; fill them with the matching
@@ -303,7 +310,8 @@ typedef struct gmc_object gmc_object;
 typedef struct gmc_sampler gmc_sampler;
 
 /**
- * The friction model and torque normalisation of the Grasp Wrench Space (DESIGN §5).
+ * The friction model and torque normalisation of the Grasp Wrench Space (docs/design.md,
+ * "Grasp quality").
  */
 typedef struct gmc_gws_params {
   /**
@@ -1537,7 +1545,7 @@ GMC_MUST_USE gmc_status gmc_last_error_message(char *buffer, size_t capacity, si
 GMC_MUST_USE gmc_status gmc_evaluator_options_default(struct gmc_evaluator_options *options);
 
 /**
- * The built-in evaluator of `gripper` on `object` (DESIGN §6), with `options` (NULL = the
+ * The built-in evaluator of `gripper` on `object` (docs/design.md, "The built-in evaluator"), with `options` (NULL = the
  * defaults). It keeps its own references: the gripper and object handles may be freed first.
  * `*out` is written only on success; free it with `gmc_evaluator_free`.
  *
@@ -1590,12 +1598,16 @@ void gmc_evaluator_free(const struct gmc_evaluator *evaluator);
 /**
  * Evaluates the grasp `grasp` (gripper frame in the object frame).
  *
- * Writes the verdict into `*out`; up to `contact_capacity` contacts into `contacts` and up
- * to `joint_capacity` final joint values into `joint_values` (either buffer may be NULL with
- * capacity 0; `out->contact_count` and `out->joint_count` give the full counts, so a larger
- * buffer can be offered next time). `GMC_STATUS_CALLBACK_FAILED` when a callback fails or
- * returns unusable data, `GMC_STATUS_NUMERICAL_ERROR` for a Qhull failure; outputs are
- * written only on success.
+ * Writes the verdict into `*out`, with `out->contact_count` and `out->joint_count`, the
+ * numbers of contacts and final joint values the evaluation has; the contacts go into
+ * `contacts` (room for `contact_capacity`) and the joint values into `joint_values` (room for
+ * `joint_capacity`). The array rule holds with one difference, because the verdict is the
+ * result and the arrays its details: a NULL array with capacity 0 means "not wanted", and the
+ * call succeeds without it. A non-NULL array too small for all of its items is
+ * `GMC_STATUS_BUFFER_TOO_SMALL`: `*out` (verdict and counts) is written, nothing is copied
+ * into either array. Fails besides with `GMC_STATUS_CALLBACK_FAILED` when a callback fails or
+ * returns unusable data and `GMC_STATUS_NUMERICAL_ERROR` for a Qhull failure (nothing
+ * written then).
  *
  * # Safety
  * `evaluator` is NULL or a live handle; `grasp` NULL or valid; `out` NULL or valid for one
@@ -1629,14 +1641,19 @@ gmc_status gmc_demonstration_options_default(struct gmc_demonstration_options *o
  * rolls and depths, judged by `evaluator`. `gmc_demonstrate_with_progress` without
  * statistics or progress.
  *
- * Writes the demonstrations into `out`, which holds `capacity >= options->count`, and their
- * number into `*out_count`. Deterministic for a given seed. Returns `GMC_STATUS_INCOMPLETE`
- * when the surface is exhausted (or `max_surface_points` searched) with fewer than
- * `options->count` found: those found are written all the same, and the message gives the
- * verdicts of the evaluations and what became of the surface points. Fails before any
- * evaluation with `GMC_STATUS_NULL_POINTER`, `GMC_STATUS_INVALID_ARGUMENT` (an option out of
- * its domain) or `GMC_STATUS_BUFFER_TOO_SMALL` (`capacity < options->count`), and with the
- * evaluator's status when an evaluation fails (nothing written then).
+ * Writes the demonstrations into `out` and their number into `*out_count`. Deterministic for
+ * a given seed. Returns `GMC_STATUS_INCOMPLETE` when the surface is exhausted (or
+ * `max_surface_points` searched) with fewer than `options->count` found: those found are
+ * written all the same, and the message gives the verdicts of the evaluations and what
+ * became of the surface points. Fails before any evaluation with `GMC_STATUS_NULL_POINTER`,
+ * `GMC_STATUS_INVALID_ARGUMENT` (an option out of its domain) or
+ * `GMC_STATUS_BUFFER_TOO_SMALL`, and with the evaluator's status when an evaluation fails
+ * (nothing written then).
+ *
+ * An exception to the array rule: the search is costly and its count is asked for, so
+ * the room is checked before it, not after. `capacity` must hold `options->count`; a smaller
+ * one is `GMC_STATUS_BUFFER_TOO_SMALL` before any evaluation, with nothing written, not even
+ * `*out_count`.
  *
  * # Safety
  * `evaluator` and `object` are NULL or live handles; `options` NULL or filled; `out` valid
@@ -2030,18 +2047,18 @@ gmc_status gmc_learner_new_with_progress(const struct gmc_evaluator *evaluator,
  * run of `a + b`.
  *
  * Returns `GMC_STATUS_CANCELLED` when `progress` returned nonzero; the iterations done stand
- * and a later call continues. Fails with `GMC_STATUS_NULL_POINTER` (`l`), the evaluator's
+ * and a later call continues. Fails with `GMC_STATUS_NULL_POINTER` (`learner`), the evaluator's
  * status when an evaluation fails (`GMC_STATUS_CALLBACK_FAILED` for a callback; the message
  * gives the code and the iteration), `GMC_STATUS_NUMERICAL_ERROR`, or `GMC_STATUS_PANIC` for
  * a poisoned learner. After a failure, too, the chain and grasps so far stand and the
  * learner can be run on from the state before the failing iteration.
  *
  * # Safety
- * `l` is NULL or a live learner used by this thread alone; `progress` honours
+ * `learner` is NULL or a live learner used by this thread alone; `progress` honours
  * `gmc_learner_progress_fn`.
  */
 GMC_MUST_USE
-gmc_status gmc_learner_run(struct gmc_learner *l,
+gmc_status gmc_learner_run(struct gmc_learner *learner,
                            size_t iterations,
                            gmc_learner_progress_fn progress,
                            void *user_data);
@@ -2053,11 +2070,11 @@ gmc_status gmc_learner_run(struct gmc_learner *l,
  * `capacity` is below that number; `out` may be NULL with `capacity` 0 to ask for it.
  *
  * # Safety
- * `l` is NULL or a live learner not used by another thread; `out` valid for `capacity`
+ * `learner` is NULL or a live learner not used by another thread; `out` valid for `capacity`
  * grasps; `out_count` NULL or valid for one `size_t`.
  */
 GMC_MUST_USE
-gmc_status gmc_learner_grasps(struct gmc_learner *l,
+gmc_status gmc_learner_grasps(const struct gmc_learner *learner,
                               struct gmc_learned_grasp *out,
                               size_t capacity,
                               size_t *out_count);
@@ -2070,7 +2087,7 @@ gmc_status gmc_learner_grasps(struct gmc_learner *l,
  * As `gmc_learner_grasps`, with `out` valid for `capacity` samples.
  */
 GMC_MUST_USE
-gmc_status gmc_learner_chain(struct gmc_learner *l,
+gmc_status gmc_learner_chain(const struct gmc_learner *learner,
                              struct gmc_chain_sample *out,
                              size_t capacity,
                              size_t *out_count);
@@ -2079,15 +2096,15 @@ gmc_status gmc_learner_chain(struct gmc_learner *l,
  * Writes what the learner did and found so far to `*out` (the fields the caller's
  * `struct_size` covers).
  *
- * Fails with `GMC_STATUS_NULL_POINTER` (`l`, `out`) or `GMC_STATUS_INVALID_ARGUMENT` (a
+ * Fails with `GMC_STATUS_NULL_POINTER` (`learner`, `out`) or `GMC_STATUS_INVALID_ARGUMENT` (a
  * struct_size below the first version's).
  *
  * # Safety
- * `l` is NULL or a live learner not used by another thread; `out` NULL or valid for its
+ * `learner` is NULL or a live learner not used by another thread; `out` NULL or valid for its
  * `struct_size` bytes.
  */
 GMC_MUST_USE
-gmc_status gmc_learner_stats(struct gmc_learner *l,
+gmc_status gmc_learner_stats(const struct gmc_learner *learner,
                              struct gmc_learner_statistics *out);
 
 /**
@@ -2095,9 +2112,9 @@ gmc_status gmc_learner_stats(struct gmc_learner *l,
  * learner is freed too. Must not be called twice for one learner.
  *
  * # Safety
- * `l` is NULL or a live learner not used by another thread.
+ * `learner` is NULL or a live learner not used by another thread.
  */
-void gmc_learner_free(struct gmc_learner *l);
+void gmc_learner_free(struct gmc_learner *learner);
 
 /**
  * Fills `options` with the defaults (metres) and `struct_size`.
@@ -2357,7 +2374,7 @@ gmc_status gmc_sampler_new_euclidean(size_t dim,
  * row-major) unless `samples` is NULL, and the statistics to `*stats` unless it is NULL.
  * Later calls continue the chain.
  *
- * Fails with `GMC_STATUS_NULL_POINTER` (`s`), `GMC_STATUS_INVALID_ARGUMENT` (a `stats`
+ * Fails with `GMC_STATUS_NULL_POINTER` (`sampler`), `GMC_STATUS_INVALID_ARGUMENT` (a `stats`
  * struct_size below the first version's, `iterations × dim` overflowing), before any work;
  * `GMC_STATUS_CALLBACK_FAILED` when the callback returned nonzero, NaN or `+INFINITY` (the
  * message gives the code or value and the iteration) or `GMC_STATUS_NUMERICAL_ERROR` (the
@@ -2367,11 +2384,11 @@ gmc_status gmc_sampler_new_euclidean(size_t dim,
  * are. The chain stays at its last completed state, and a later call retries from there.
  *
  * # Safety
- * `s` is NULL or a live sampler used by this thread alone; `samples` is NULL or valid for
+ * `sampler` is NULL or a live sampler used by this thread alone; `samples` is NULL or valid for
  * `iterations × dim` doubles; `stats` is NULL or valid for its `struct_size` bytes.
  */
 GMC_MUST_USE
-gmc_status gmc_sampler_run(struct gmc_sampler *s,
+gmc_status gmc_sampler_run(struct gmc_sampler *sampler,
                            size_t iterations,
                            double *samples,
                            struct gmc_sampler_stats *stats);
@@ -2381,9 +2398,9 @@ gmc_status gmc_sampler_run(struct gmc_sampler *s,
  * freed too. Must not be called twice for one sampler.
  *
  * # Safety
- * `s` is NULL or a live sampler not used by another thread.
+ * `sampler` is NULL or a live sampler not used by another thread.
  */
-void gmc_sampler_free(struct gmc_sampler *s);
+void gmc_sampler_free(struct gmc_sampler *sampler);
 
 /**
  * A short, static, NUL-terminated English description of a status code, for logs.

@@ -734,11 +734,16 @@ class Evaluator : public detail::UniqueHandle<const gmc_evaluator, gmc_evaluator
     });
   }
 
+  /// Evaluates with room for `contact_capacity` contacts and the joint values' size; an empty
+  /// array is passed as NULL ("not wanted"). Too little room is no error here: the counts in
+  /// `evaluation.result` tell evaluate() to run again with enough.
   void run(const Pose &grasp, Evaluation &evaluation, std::size_t contact_capacity) const {
     evaluation.contacts.resize(contact_capacity);
-    detail::check(gmc_evaluator_evaluate(get(), &grasp, &evaluation.result, evaluation.contacts.data(),
-                                         evaluation.contacts.size(), evaluation.joint_values.data(),
-                                         evaluation.joint_values.size()));
+    std::vector<double> &joints = evaluation.joint_values;
+    const gmc_status status = gmc_evaluator_evaluate(
+        get(), &grasp, &evaluation.result, contact_capacity > 0 ? evaluation.contacts.data() : nullptr,
+        contact_capacity, joints.empty() ? nullptr : joints.data(), joints.size());
+    if (status != GMC_STATUS_BUFFER_TOO_SMALL) detail::check(status);
   }
 
   std::size_t contact_capacity_ = 0;  // the most contacts an evaluation can have, when known

@@ -15,7 +15,7 @@ use super::gmc_status;
 use super::gripper::gmc_gripper;
 use super::gws::{gmc_contact, gmc_gws_params, gws_error, read_gws_params};
 use super::object::gmc_object;
-use super::pointer::{Output, read_sized, read_value, write_default};
+use super::pointer::{Output, OutputArray, first_layout_size, read_sized, write_default};
 use super::pose::{gmc_pose, read_pose};
 use super::shared::SharedHandle;
 use super::sized_output::SizedOutput;
@@ -105,8 +105,15 @@ pub struct gmc_evaluator_options {
     pub exact_link_meshes: u32,
 }
 
-/// The first published layout of `gmc_evaluator_options` ended after `closing_tolerance`.
-const EVALUATOR_OPTIONS_MINIMUM: usize = std::mem::offset_of!(gmc_evaluator_options, closing_tolerance) + 8;
+/// The minimum `struct_size` of `gmc_evaluator_options`: its first published layout ended at
+/// `closing_tolerance`.
+const EVALUATOR_OPTIONS_MINIMUM_SIZE: usize = first_layout_size!(gmc_evaluator_options, closing_tolerance);
+
+/// The minimum `struct_size` of `gmc_contact_callback` (its only layout so far).
+const CONTACT_CALLBACK_MINIMUM_SIZE: usize = first_layout_size!(gmc_contact_callback, destroy);
+
+/// The minimum `struct_size` of `gmc_quality_callback` (its only layout so far).
+const QUALITY_CALLBACK_MINIMUM_SIZE: usize = first_layout_size!(gmc_quality_callback, destroy);
 
 impl Default for gmc_evaluator_options {
     fn default() -> Self {
@@ -212,20 +219,6 @@ pub struct gmc_quality_callback {
     pub destroy: Option<unsafe extern "C" fn(user_data: *mut c_void)>,
 }
 
-/// Refuses a callback struct whose `struct_size` is below the size of its only layout.
-fn callback_struct_size<T>(declared: u32, argument: &str) -> Result<(), FfiError> {
-    if (declared as usize) < std::mem::size_of::<T>() {
-        return Err(FfiError::invalid_argument(
-            argument,
-            format!(
-                "struct_size {declared} is smaller than {} bytes",
-                std::mem::size_of::<T>()
-            ),
-        ));
-    }
-    Ok(())
-}
-
 /// Hands an evaluator to C.
 fn into_evaluator_handle(evaluator: Arc<dyn GraspEvaluator>) -> *const gmc_evaluator {
     gmc_evaluator::into_handle(Arc::new(EvaluatorHandle { evaluator }))
@@ -243,7 +236,7 @@ pub unsafe extern "C" fn gmc_evaluator_options_default(options: *mut gmc_evaluat
     ffi_guard!({ unsafe { write_default(options, "options") } })
 }
 
-/// The built-in evaluator of `gripper` on `object` (DESIGN §6), with `options` (NULL = the
+/// The built-in evaluator of `gripper` on `object` (docs/design.md, "The built-in evaluator"), with `options` (NULL = the
 /// defaults). It keeps its own references: the gripper and object handles may be freed first.
 /// `*out` is written only on success; free it with `gmc_evaluator_free`.
 ///
@@ -275,7 +268,7 @@ pub unsafe extern "C" fn gmc_evaluator_new_builtin(
                 read_sized(
                     options,
                     gmc_evaluator_options::default(),
-                    EVALUATOR_OPTIONS_MINIMUM,
+                    EVALUATOR_OPTIONS_MINIMUM_SIZE,
                     "options",
                 )
             }?
@@ -324,8 +317,19 @@ pub unsafe extern "C" fn gmc_evaluator_new_contact_callback(
     ffi_guard!({
         let out = Output::new(out, "out")?;
         // SAFETY: per the contract.
-        let callback = unsafe { read_value(callback, "callback") }?;
-        callback_struct_size::<gmc_contact_callback>(callback.struct_size, "callback")?;
+        let callback = unsafe {
+            read_sized(
+                callback,
+                gmc_contact_callback {
+                    struct_size: 0,
+                    user_data: std::ptr::null_mut(),
+                    evaluate: None,
+                    destroy: None,
+                },
+                CONTACT_CALLBACK_MINIMUM_SIZE,
+                "callback",
+            )
+        }?;
         let evaluate = callback
             .evaluate
             .ok_or_else(|| FfiError::null_pointer("callback->evaluate"))?;
@@ -396,8 +400,19 @@ pub unsafe extern "C" fn gmc_evaluator_new_quality_callback(
     ffi_guard!({
         let out = Output::new(out, "out")?;
         // SAFETY: per the contract.
-        let callback = unsafe { read_value(callback, "callback") }?;
-        callback_struct_size::<gmc_quality_callback>(callback.struct_size, "callback")?;
+        let callback = unsafe {
+            read_sized(
+                callback,
+                gmc_quality_callback {
+                    struct_size: 0,
+                    user_data: std::ptr::null_mut(),
+                    evaluate: None,
+                    destroy: None,
+                },
+                QUALITY_CALLBACK_MINIMUM_SIZE,
+                "callback",
+            )
+        }?;
         let evaluate = callback
             .evaluate
             .ok_or_else(|| FfiError::null_pointer("callback->evaluate"))?;
@@ -431,12 +446,16 @@ pub unsafe extern "C" fn gmc_evaluator_free(evaluator: *const gmc_evaluator) {
 
 /// Evaluates the grasp `grasp` (gripper frame in the object frame).
 ///
-/// Writes the verdict into `*out`; up to `contact_capacity` contacts into `contacts` and up
-/// to `joint_capacity` final joint values into `joint_values` (either buffer may be NULL with
-/// capacity 0; `out->contact_count` and `out->joint_count` give the full counts, so a larger
-/// buffer can be offered next time). `GMC_STATUS_CALLBACK_FAILED` when a callback fails or
-/// returns unusable data, `GMC_STATUS_NUMERICAL_ERROR` for a Qhull failure; outputs are
-/// written only on success.
+/// Writes the verdict into `*out`, with `out->contact_count` and `out->joint_count`, the
+/// numbers of contacts and final joint values the evaluation has; the contacts go into
+/// `contacts` (room for `contact_capacity`) and the joint values into `joint_values` (room for
+/// `joint_capacity`). The array rule holds with one difference, because the verdict is the
+/// result and the arrays its details: a NULL array with capacity 0 means "not wanted", and the
+/// call succeeds without it. A non-NULL array too small for all of its items is
+/// `GMC_STATUS_BUFFER_TOO_SMALL`: `*out` (verdict and counts) is written, nothing is copied
+/// into either array. Fails besides with `GMC_STATUS_CALLBACK_FAILED` when a callback fails or
+/// returns unusable data and `GMC_STATUS_NUMERICAL_ERROR` for a Qhull failure (nothing
+/// written then).
 ///
 /// # Safety
 /// `evaluator` is NULL or a live handle; `grasp` NULL or valid; `out` NULL or valid for one
@@ -455,12 +474,8 @@ pub unsafe extern "C" fn gmc_evaluator_evaluate(
 ) -> gmc_status {
     ffi_guard!({
         let out = Output::new(out, "out")?;
-        if contacts.is_null() && contact_capacity > 0 {
-            return Err(FfiError::null_pointer("contacts"));
-        }
-        if joint_values.is_null() && joint_capacity > 0 {
-            return Err(FfiError::null_pointer("joint_values"));
-        }
+        let contact_array = OutputArray::new(contacts, contact_capacity, "contacts")?;
+        let joint_array = OutputArray::new(joint_values, joint_capacity, "joint_values")?;
         // SAFETY: per the contract.
         let (handle, grasp) = unsafe {
             (
@@ -469,14 +484,6 @@ pub unsafe extern "C" fn gmc_evaluator_evaluate(
             )
         };
         let evaluation = handle.evaluator.evaluate(&grasp).map_err(evaluate_error)?;
-        for (index, contact) in evaluation.contacts.iter().take(contact_capacity).enumerate() {
-            // SAFETY: index < contact_capacity, valid per the contract.
-            unsafe { contacts.add(index).write(contact.into()) };
-        }
-        for (index, value) in evaluation.joint_values.iter().take(joint_capacity).enumerate() {
-            // SAFETY: index < joint_capacity, valid per the contract.
-            unsafe { joint_values.add(index).write(*value) };
-        }
         let result = gmc_grasp_result {
             status: status_code(evaluation.status),
             quality: evaluation.quality,
@@ -485,6 +492,17 @@ pub unsafe extern "C" fn gmc_evaluator_evaluate(
         };
         // SAFETY: per the contract.
         unsafe { out.write(result) };
+        if !contacts.is_null() {
+            contact_array.check_room(evaluation.contacts.len(), "contacts")?;
+        }
+        if !joint_values.is_null() {
+            joint_array.check_room(evaluation.joint_values.len(), "joint values")?;
+        }
+        // SAFETY: per the contract; a NULL array has capacity 0, so nothing is written to it.
+        unsafe {
+            contact_array.write(evaluation.contacts.iter().map(gmc_contact::from));
+            joint_array.write(evaluation.joint_values.iter().copied());
+        }
         Ok(())
     })
 }
@@ -552,9 +570,14 @@ impl Default for gmc_demonstration_options {
     }
 }
 
-/// The size of the first published `gmc_demonstration_options`, without `surface_spacing`.
-const FIRST_DEMONSTRATION_OPTIONS_SIZE: usize =
-    std::mem::offset_of!(gmc_demonstration_options, surface_spacing);
+/// The minimum `struct_size` of `gmc_demonstration_options`: its first published layout ended
+/// at `max_surface_points`; `surface_spacing` came after it.
+const DEMONSTRATION_OPTIONS_MINIMUM_SIZE: usize =
+    first_layout_size!(gmc_demonstration_options, max_surface_points);
+
+/// The minimum `struct_size` of `gmc_demonstration_statistics` (its only layout so far).
+const DEMONSTRATION_STATISTICS_MINIMUM_SIZE: usize =
+    first_layout_size!(gmc_demonstration_statistics, evaluating_seconds);
 
 /// A demonstrated grasp.
 #[repr(C)]
@@ -657,14 +680,19 @@ pub unsafe extern "C" fn gmc_demonstration_options_default(
 /// rolls and depths, judged by `evaluator`. `gmc_demonstrate_with_progress` without
 /// statistics or progress.
 ///
-/// Writes the demonstrations into `out`, which holds `capacity >= options->count`, and their
-/// number into `*out_count`. Deterministic for a given seed. Returns `GMC_STATUS_INCOMPLETE`
-/// when the surface is exhausted (or `max_surface_points` searched) with fewer than
-/// `options->count` found: those found are written all the same, and the message gives the
-/// verdicts of the evaluations and what became of the surface points. Fails before any
-/// evaluation with `GMC_STATUS_NULL_POINTER`, `GMC_STATUS_INVALID_ARGUMENT` (an option out of
-/// its domain) or `GMC_STATUS_BUFFER_TOO_SMALL` (`capacity < options->count`), and with the
-/// evaluator's status when an evaluation fails (nothing written then).
+/// Writes the demonstrations into `out` and their number into `*out_count`. Deterministic for
+/// a given seed. Returns `GMC_STATUS_INCOMPLETE` when the surface is exhausted (or
+/// `max_surface_points` searched) with fewer than `options->count` found: those found are
+/// written all the same, and the message gives the verdicts of the evaluations and what
+/// became of the surface points. Fails before any evaluation with `GMC_STATUS_NULL_POINTER`,
+/// `GMC_STATUS_INVALID_ARGUMENT` (an option out of its domain) or
+/// `GMC_STATUS_BUFFER_TOO_SMALL`, and with the evaluator's status when an evaluation fails
+/// (nothing written then).
+///
+/// An exception to the array rule: the search is costly and its count is asked for, so
+/// the room is checked before it, not after. `capacity` must hold `options->count`; a smaller
+/// one is `GMC_STATUS_BUFFER_TOO_SMALL` before any evaluation, with nothing written, not even
+/// `*out_count`.
 ///
 /// # Safety
 /// `evaluator` and `object` are NULL or live handles; `options` NULL or filled; `out` valid
@@ -735,13 +763,8 @@ pub unsafe extern "C" fn gmc_demonstrate_with_progress(
             )
         };
         // SAFETY: per the contract.
-        let statistics = unsafe {
-            SizedOutput::new(
-                statistics,
-                size_of::<gmc_demonstration_statistics>(),
-                "statistics",
-            )
-        }?;
+        let statistics =
+            unsafe { SizedOutput::new(statistics, DEMONSTRATION_STATISTICS_MINIMUM_SIZE, "statistics") }?;
         let raw = if options.is_null() {
             gmc_demonstration_options::default()
         } else {
@@ -750,7 +773,7 @@ pub unsafe extern "C" fn gmc_demonstrate_with_progress(
                 read_sized(
                     options,
                     gmc_demonstration_options::default(),
-                    FIRST_DEMONSTRATION_OPTIONS_SIZE,
+                    DEMONSTRATION_OPTIONS_MINIMUM_SIZE,
                     "options",
                 )
             }?

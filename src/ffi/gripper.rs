@@ -7,7 +7,8 @@ use super::error::FfiError;
 use super::gmc_status;
 use super::object::write_mesh;
 use super::pointer::{
-    Output, item_at, read_path, read_sized, read_slice, read_str, write_default, write_items, write_str,
+    Output, first_layout_size, item_at, read_path, read_sized, read_slice, read_str, write_default,
+    write_items, write_str,
 };
 use super::pose::gmc_pose;
 use super::shared::SharedHandle;
@@ -186,8 +187,9 @@ impl From<&CollisionShape> for gmc_collision_shape {
     }
 }
 
-/// The first published layout of `gmc_gripper_options`: every field up to `closing_joint_count`.
-const GRIPPER_OPTIONS_MINIMUM: usize = std::mem::offset_of!(gmc_gripper_options, frame_origin);
+/// The minimum `struct_size` of `gmc_gripper_options`: its first published layout ended at
+/// `closing_joint_count`; `frame_origin` came after it.
+const GRIPPER_OPTIONS_MINIMUM_SIZE: usize = first_layout_size!(gmc_gripper_options, closing_joint_count);
 
 /// The `FfiError` of a gripper load failure: `GMC_STATUS_IO_ERROR` for unreachable files,
 /// `GMC_STATUS_PARSE_ERROR` for malformed content, `GMC_STATUS_INVALID_ARGUMENT` for a spec
@@ -306,7 +308,7 @@ pub unsafe extern "C" fn gmc_gripper_load_urdf(
                 read_sized(
                     options,
                     gmc_gripper_options::default(),
-                    GRIPPER_OPTIONS_MINIMUM,
+                    GRIPPER_OPTIONS_MINIMUM_SIZE,
                     "options",
                 )
             }?

@@ -4,7 +4,7 @@ use nalgebra::Vector3;
 
 use super::error::FfiError;
 use super::gmc_status;
-use super::pointer::{Output, read_sized, read_slice, write_default};
+use super::pointer::{Output, first_layout_size, read_sized, read_slice, write_default};
 use crate::quality::{self, Contact, GwsError, GwsMethod, GwsParams, GwsResult};
 
 /// A contact: a point on the object and the unit normal there pointing INTO the object (the
@@ -47,7 +47,8 @@ const _: () = assert!(GMC_GWS_MAX_WRENCHES == quality::MAX_WRENCHES);
 pub const GMC_GWS_MAX_WRENCH_NORM: f64 = 1e12;
 const _: () = assert!(GMC_GWS_MAX_WRENCH_NORM == quality::MAX_WRENCH_NORM);
 
-/// The friction model and torque normalisation of the Grasp Wrench Space (DESIGN §5).
+/// The friction model and torque normalisation of the Grasp Wrench Space (docs/design.md,
+/// "Grasp quality").
 #[repr(C)]
 #[derive(Clone, Copy, Debug)]
 pub struct gmc_gws_params {
@@ -67,8 +68,9 @@ pub struct gmc_gws_params {
     pub method: u32,
 }
 
-/// The first published layout of `gmc_gws_params` (DESIGN §8): up to `torsional_friction`.
-const GWS_PARAMS_MINIMUM: usize = std::mem::offset_of!(gmc_gws_params, torsional_friction) + 8;
+/// The minimum `struct_size` of `gmc_gws_params`: its first published layout ended at
+/// `torsional_friction`; `method` came after it.
+const GWS_PARAMS_MINIMUM_SIZE: usize = first_layout_size!(gmc_gws_params, torsional_friction);
 
 impl Default for gmc_gws_params {
     fn default() -> Self {
@@ -140,7 +142,14 @@ pub(crate) unsafe fn read_gws_params(
     argument: &str,
 ) -> Result<GwsParams, FfiError> {
     // SAFETY: forwarded contract.
-    let raw = unsafe { read_sized(params, gmc_gws_params::default(), GWS_PARAMS_MINIMUM, argument) }?;
+    let raw = unsafe {
+        read_sized(
+            params,
+            gmc_gws_params::default(),
+            GWS_PARAMS_MINIMUM_SIZE,
+            argument,
+        )
+    }?;
     let method = match raw.method {
         GMC_GWS_METHOD_FAST => GwsMethod::Fast,
         GMC_GWS_METHOD_HULL => GwsMethod::Hull,
@@ -228,7 +237,7 @@ mod tests {
     #[test]
     fn the_layouts_are_the_header_layouts() {
         assert_eq!(std::mem::size_of::<gmc_contact>(), 48);
-        assert_eq!(GWS_PARAMS_MINIMUM, 64);
+        assert_eq!(GWS_PARAMS_MINIMUM_SIZE, 64);
         assert_eq!(std::mem::size_of::<gmc_gws_params>(), 72);
         assert_eq!(std::mem::size_of::<gmc_gws_result>(), 40);
     }

@@ -3,7 +3,8 @@
 //! A C object type is a newtype around [`Exclusive`] (plus whatever must outlive its value, such
 //! as a callback's finalizer): `pub struct gmc_thing { inner: Exclusive<Thing> }`, which cbindgen
 //! declares as an opaque `typedef struct gmc_thing gmc_thing;`. [`into_raw`] hands it to C,
-//! [`borrow_mut`] takes it back for one call, [`free`] releases it.
+//! [`borrow_mut`] takes it back for one call that changes it, [`borrow`] for one that only
+//! reads it (a `const gmc_thing *` in the header), [`free`] releases it.
 //!
 //! # Unsafety
 //! The functions taking raw pointers trust the C contract: a non-NULL pointer came from
@@ -12,7 +13,7 @@
 use super::error::FfiError;
 use super::gmc_status;
 
-/// The value behind a mutable C handle, with the poison flag of DESIGN §8.
+/// The value behind a mutable C handle, with its poison flag (docs/design.md, "The C ABI").
 pub(crate) struct Exclusive<T> {
     value: T,
     poisoned: bool,
@@ -34,6 +35,27 @@ impl<T> Exclusive<T> {
         argument: &str,
         body: impl FnOnce(&mut T) -> Result<R, FfiError>,
     ) -> Result<R, FfiError> {
+        self.check_poison(argument)?;
+        self.poisoned = true;
+        let result = body(&mut self.value);
+        self.poisoned = false;
+        result
+    }
+
+    /// Runs `body` on the value without changing it: a poisoned handle is refused as by
+    /// [`Exclusive::with_mut`], and a panic inside `body` leaves the value as it was, so it
+    /// poisons nothing.
+    pub(crate) fn with<R>(
+        &self,
+        argument: &str,
+        body: impl FnOnce(&T) -> Result<R, FfiError>,
+    ) -> Result<R, FfiError> {
+        self.check_poison(argument)?;
+        body(&self.value)
+    }
+
+    /// `GMC_STATUS_PANIC`, naming `argument`, once a panic poisoned the handle.
+    fn check_poison(&self, argument: &str) -> Result<(), FfiError> {
         if self.poisoned {
             return Err(FfiError {
                 status: gmc_status::Panic,
@@ -43,10 +65,7 @@ impl<T> Exclusive<T> {
                 ),
             });
         }
-        self.poisoned = true;
-        let result = body(&mut self.value);
-        self.poisoned = false;
-        result
+        Ok(())
     }
 }
 
@@ -62,6 +81,16 @@ pub(crate) fn into_raw<H>(handle: H) -> *mut H {
 pub(crate) unsafe fn borrow_mut<'a, H>(pointer: *mut H, argument: &str) -> Result<&'a mut H, FfiError> {
     // SAFETY: per the function's contract.
     unsafe { pointer.as_mut() }.ok_or_else(|| FfiError::null_pointer(argument))
+}
+
+/// The handle behind a `const` pointer C passed in, for one call that only reads it.
+///
+/// # Safety
+/// `pointer` is NULL or came from [`into_raw`], is live, and is not changed by another thread
+/// during the call.
+pub(crate) unsafe fn borrow<'a, H>(pointer: *const H, argument: &str) -> Result<&'a H, FfiError> {
+    // SAFETY: per the function's contract.
+    unsafe { pointer.as_ref() }.ok_or_else(|| FfiError::null_pointer(argument))
 }
 
 /// Drops a handle; NULL is fine. A poisoned handle is freed like any other.
@@ -94,6 +123,28 @@ mod tests {
         })
     }
 
+    fn read(handle: *const Thing, fail: bool) -> gmc_status {
+        ffi_guard!({
+            let thing = unsafe { borrow(handle, "thing") }?;
+            thing.inner.with("thing", |_| {
+                assert!(!fail, "induced panic");
+                Ok(())
+            })
+        })
+    }
+
+    #[test]
+    fn a_panic_in_a_read_leaves_the_handle_usable() {
+        let handle = into_raw(Thing {
+            inner: Exclusive::new(Rc::new(())),
+        });
+        assert_eq!(read(handle, true), gmc_status::Panic);
+        assert_eq!(read(handle, false), gmc_status::Ok);
+        assert_eq!(touch(handle, false), gmc_status::Ok);
+        assert_eq!(read(std::ptr::null(), false), gmc_status::NullPointer);
+        unsafe { free(handle) };
+    }
+
     #[test]
     fn a_panic_poisons_the_handle_and_free_still_frees() {
         let alive = Rc::new(());
@@ -103,6 +154,7 @@ mod tests {
         assert_eq!(touch(handle, false), gmc_status::Ok);
         assert_eq!(touch(handle, true), gmc_status::Panic);
         assert_eq!(touch(handle, false), gmc_status::Panic);
+        assert_eq!(read(handle, false), gmc_status::Panic);
         let message = crate::ffi::error::last_error_message();
         assert!(message.contains("`thing`: the handle is poisoned"), "{message}");
         assert_eq!(Rc::strong_count(&alive), 2);

@@ -1,4 +1,5 @@
-//! `gmc_learner`: the grasp learner over a `gmc_evaluator` (DESIGN §4 "The learner", §8).
+//! `gmc_learner`: the grasp learner over a `gmc_evaluator` (docs/design.md, "The learner" and
+//! "The C ABI").
 
 use std::ffi::c_void;
 use std::mem::size_of;
@@ -10,7 +11,7 @@ use super::error::FfiError;
 use super::evaluator::{evaluate_error, gmc_evaluator};
 use super::gmc_status;
 use super::handle::{self, Exclusive};
-use super::pointer::{Output, read_sized, read_slice, write_items};
+use super::pointer::{Output, first_layout_size, read_sized, read_slice, write_items};
 use super::pose::{gmc_pose, read_pose};
 use super::sampler::{GMC_ALGORITHM_KAMELEON, GMC_ALGORITHM_RANDOM_WALK};
 use super::shared::SharedHandle;
@@ -231,9 +232,11 @@ pub struct gmc_learner {
     inner: Exclusive<Learner>,
 }
 
-const FIRST_OPTIONS_SIZE: usize = size_of::<gmc_learner_options>();
-/// The size of the first published `gmc_learner_statistics`, up to `proposal_scale`.
-const FIRST_STATS_SIZE: usize = std::mem::offset_of!(gmc_learner_statistics, evaluations);
+/// The minimum `struct_size` of `gmc_learner_options` (its only layout so far).
+const OPTIONS_MINIMUM_SIZE: usize = first_layout_size!(gmc_learner_options, sketch_seed);
+/// The minimum `struct_size` of `gmc_learner_statistics`: its first published layout ended at
+/// `proposal_scale`; `evaluations` and `sketch_evaluating_seconds` came after it.
+const STATISTICS_MINIMUM_SIZE: usize = first_layout_size!(gmc_learner_statistics, proposal_scale);
 
 impl Default for gmc_learner_options {
     fn default() -> Self {
@@ -371,7 +374,7 @@ pub unsafe extern "C" fn gmc_learner_new_with_progress(
                 read_sized(
                     options,
                     gmc_learner_options::default(),
-                    FIRST_OPTIONS_SIZE,
+                    OPTIONS_MINIMUM_SIZE,
                     "options",
                 )
             }?
@@ -413,27 +416,27 @@ pub unsafe extern "C" fn gmc_learner_new_with_progress(
 /// run of `a + b`.
 ///
 /// Returns `GMC_STATUS_CANCELLED` when `progress` returned nonzero; the iterations done stand
-/// and a later call continues. Fails with `GMC_STATUS_NULL_POINTER` (`l`), the evaluator's
+/// and a later call continues. Fails with `GMC_STATUS_NULL_POINTER` (`learner`), the evaluator's
 /// status when an evaluation fails (`GMC_STATUS_CALLBACK_FAILED` for a callback; the message
 /// gives the code and the iteration), `GMC_STATUS_NUMERICAL_ERROR`, or `GMC_STATUS_PANIC` for
 /// a poisoned learner. After a failure, too, the chain and grasps so far stand and the
 /// learner can be run on from the state before the failing iteration.
 ///
 /// # Safety
-/// `l` is NULL or a live learner used by this thread alone; `progress` honours
+/// `learner` is NULL or a live learner used by this thread alone; `progress` honours
 /// `gmc_learner_progress_fn`.
 #[unsafe(no_mangle)]
 #[must_use]
 pub unsafe extern "C" fn gmc_learner_run(
-    l: *mut gmc_learner,
+    learner: *mut gmc_learner,
     iterations: usize,
     progress: gmc_learner_progress_fn,
     user_data: *mut c_void,
 ) -> gmc_status {
     ffi_guard!({
         // SAFETY: per the function's contract.
-        let handle = unsafe { handle::borrow_mut(l, "l") }?;
-        handle.inner.with_mut("l", |learner| {
+        let handle = unsafe { handle::borrow_mut(learner, "learner") }?;
+        handle.inner.with_mut("learner", |learner| {
             let mut stopped_with = 0;
             let sketch_points = learner.sketch().map_or(0, |s| s.points().len() as u64);
             let end = learner
@@ -470,12 +473,12 @@ pub unsafe extern "C" fn gmc_learner_run(
 /// `capacity` is below that number; `out` may be NULL with `capacity` 0 to ask for it.
 ///
 /// # Safety
-/// `l` is NULL or a live learner not used by another thread; `out` valid for `capacity`
+/// `learner` is NULL or a live learner not used by another thread; `out` valid for `capacity`
 /// grasps; `out_count` NULL or valid for one `size_t`.
 #[unsafe(no_mangle)]
 #[must_use]
 pub unsafe extern "C" fn gmc_learner_grasps(
-    l: *mut gmc_learner,
+    learner: *const gmc_learner,
     out: *mut gmc_learned_grasp,
     capacity: usize,
     out_count: *mut usize,
@@ -483,7 +486,7 @@ pub unsafe extern "C" fn gmc_learner_grasps(
     // SAFETY: per the function's contract.
     ffi_guard!({
         unsafe {
-            copy_out(l, out, capacity, out_count, "grasps", |learner| {
+            copy_out(learner, out, capacity, out_count, "grasps", |learner| {
                 learner
                     .grasps()
                     .iter()
@@ -507,7 +510,7 @@ pub unsafe extern "C" fn gmc_learner_grasps(
 #[unsafe(no_mangle)]
 #[must_use]
 pub unsafe extern "C" fn gmc_learner_chain(
-    l: *mut gmc_learner,
+    learner: *const gmc_learner,
     out: *mut gmc_chain_sample,
     capacity: usize,
     out_count: *mut usize,
@@ -515,7 +518,7 @@ pub unsafe extern "C" fn gmc_learner_chain(
     // SAFETY: per the function's contract.
     ffi_guard!({
         unsafe {
-            copy_out(l, out, capacity, out_count, "samples", |learner| {
+            copy_out(learner, out, capacity, out_count, "samples", |learner| {
                 learner
                     .chain()
                     .iter()
@@ -534,7 +537,7 @@ pub unsafe extern "C" fn gmc_learner_chain(
 /// # Safety
 /// As `gmc_learner_grasps`, with `out` valid for `capacity` items.
 unsafe fn copy_out<T>(
-    l: *mut gmc_learner,
+    learner: *const gmc_learner,
     out: *mut T,
     capacity: usize,
     out_count: *mut usize,
@@ -542,8 +545,8 @@ unsafe fn copy_out<T>(
     items: impl FnOnce(&Learner) -> Vec<T>,
 ) -> Result<(), FfiError> {
     // SAFETY: per the function's contract.
-    let handle = unsafe { handle::borrow_mut(l, "l") }?;
-    handle.inner.with_mut("l", |learner| {
+    let handle = unsafe { handle::borrow(learner, "learner") }?;
+    handle.inner.with("learner", |learner| {
         let items = items(learner);
         // SAFETY: per the function's contract.
         unsafe { write_items(items.into_iter(), out, capacity, out_count, "out", units) }
@@ -553,25 +556,25 @@ unsafe fn copy_out<T>(
 /// Writes what the learner did and found so far to `*out` (the fields the caller's
 /// `struct_size` covers).
 ///
-/// Fails with `GMC_STATUS_NULL_POINTER` (`l`, `out`) or `GMC_STATUS_INVALID_ARGUMENT` (a
+/// Fails with `GMC_STATUS_NULL_POINTER` (`learner`, `out`) or `GMC_STATUS_INVALID_ARGUMENT` (a
 /// struct_size below the first version's).
 ///
 /// # Safety
-/// `l` is NULL or a live learner not used by another thread; `out` NULL or valid for its
+/// `learner` is NULL or a live learner not used by another thread; `out` NULL or valid for its
 /// `struct_size` bytes.
 #[unsafe(no_mangle)]
 #[must_use]
 pub unsafe extern "C" fn gmc_learner_stats(
-    l: *mut gmc_learner,
+    learner: *const gmc_learner,
     out: *mut gmc_learner_statistics,
 ) -> gmc_status {
     ffi_guard!({
         // SAFETY: per the function's contract.
-        let handle = unsafe { handle::borrow_mut(l, "l") }?;
+        let handle = unsafe { handle::borrow(learner, "learner") }?;
         // SAFETY: per the function's contract.
-        let out = unsafe { SizedOutput::new(out, FIRST_STATS_SIZE, "out") }?
+        let out = unsafe { SizedOutput::new(out, STATISTICS_MINIMUM_SIZE, "out") }?
             .ok_or_else(|| FfiError::null_pointer("out"))?;
-        handle.inner.with_mut("l", |learner| {
+        handle.inner.with("learner", |learner| {
             out.write(&c_stats(&learner.stats()));
             Ok(())
         })
@@ -582,12 +585,12 @@ pub unsafe extern "C" fn gmc_learner_stats(
 /// learner is freed too. Must not be called twice for one learner.
 ///
 /// # Safety
-/// `l` is NULL or a live learner not used by another thread.
+/// `learner` is NULL or a live learner not used by another thread.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn gmc_learner_free(l: *mut gmc_learner) {
+pub unsafe extern "C" fn gmc_learner_free(learner: *mut gmc_learner) {
     ffi_guard!((), {
         // SAFETY: per the function's contract.
-        unsafe { handle::free(l) }
+        unsafe { handle::free(learner) }
     })
 }
 

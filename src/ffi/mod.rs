@@ -1,8 +1,31 @@
 //! The C ABI: the one layer that turns the Rust core into the functions of `include/graspmc.h`.
 //!
-//! Every exported function runs inside the panic guard `ffi_guard!`: errors become a
-//! [`gmc_status`] and a thread-local message, a panic becomes [`gmc_status::GMC_STATUS_PANIC`].
-//! Types here carry their C names, as in the header.
+//! Types here carry their C names, as in the header. docs/design.md ("The C ABI") gives the
+//! same rules to users; every exported function follows them:
+//!
+//! - **Status.** Every exported function runs inside the panic guard `ffi_guard!`: errors
+//!   become a [`gmc_status`] and a thread-local message naming the argument or field at fault
+//!   ("argument `learner` is NULL"), a panic becomes [`gmc_status::GMC_STATUS_PANIC`] and
+//!   poisons the exclusive handle it ran on.
+//! - **Handles.** Grippers, objects and evaluators are shared, immutable, `const` everywhere
+//!   (`shared`); learners and samplers are exclusive (`handle`), and a call that only reads one
+//!   (`gmc_learner_grasps`, `_chain`, `_stats`) takes it `const`. A handle argument is named
+//!   by what it is (`learner`, `sampler`, `evaluator`), so the messages read well.
+//! - **Outputs** are written only on success, except the counts of the array rule and what a
+//!   function documents (the demonstrations found on `GMC_STATUS_INCOMPLETE`, the samples of
+//!   the completed iterations after a failing callback).
+//! - **Arrays and text.** An output array comes with its capacity and a count output; the
+//!   count (for text, the length without the NUL) is written in any case. When all items fit
+//!   they are copied; when they do not, nothing is copied and the call returns
+//!   `GMC_STATUS_BUFFER_TOO_SMALL`, so a NULL array with capacity 0 asks for the count
+//!   (`pointer::write_items`, `pointer::write_str`). The exceptions say so on their function:
+//!   `gmc_evaluator_evaluate` (NULL with capacity 0 means "not wanted") and `gmc_demonstrate`
+//!   (its room, `options->count`, is checked before the search). Arrays whose length the
+//!   caller chose (`gmc_sampler_run`'s samples, `iterations × dim`) have no capacity.
+//! - **Versioned structs** start with `uint32_t struct_size`. The minimum is the end of the
+//!   struct's first published layout, spelled `first_layout_size!(struct, last field then)`;
+//!   a smaller size is refused, a larger one accepted with only the known fields read or
+//!   written (`pointer::read_sized`, `sized_output::SizedOutput`).
 #![allow(non_camel_case_types)]
 
 #[macro_use]

@@ -6,7 +6,8 @@ use std::sync::Arc;
 use super::error::FfiError;
 use super::gmc_status;
 use super::pointer::{
-    Output, OutputArray, item_at, read_path, read_sized, read_slice, read_str, write_default, write_str,
+    Output, OutputArray, first_layout_size, item_at, read_path, read_sized, read_slice, read_str,
+    write_default, write_str,
 };
 use super::shared::SharedHandle;
 use crate::geometry::{MeshErrorKind, TriangleMesh};
@@ -66,6 +67,9 @@ pub struct gmc_object_info {
     pub warning_count: usize,
 }
 
+/// The minimum `struct_size` of `gmc_object_options` (its only layout so far).
+const OBJECT_OPTIONS_MINIMUM_SIZE: usize = first_layout_size!(gmc_object_options, unit_scale);
+
 fn options_of(options: *const gmc_object_options) -> Result<ObjectOptions, FfiError> {
     let raw = if options.is_null() {
         gmc_object_options::default()
@@ -75,7 +79,7 @@ fn options_of(options: *const gmc_object_options) -> Result<ObjectOptions, FfiEr
             read_sized(
                 options,
                 gmc_object_options::default(),
-                std::mem::size_of::<gmc_object_options>(),
+                OBJECT_OPTIONS_MINIMUM_SIZE,
                 "options",
             )
         }?

@@ -157,8 +157,8 @@ pub(crate) unsafe fn write_str(
 
 /// A caller's output array of `capacity` items, checked: NULL only with a capacity of 0.
 ///
-/// The convention of every array output: the function writes the number of items it has in
-/// any case, and when they do not all fit it copies nothing and returns
+/// The array rule of the module documentation: the function writes the number of items it
+/// has in any case, and when they do not all fit it copies nothing and returns
 /// `GMC_STATUS_BUFFER_TOO_SMALL` (as [`write_str`] does for text), so a caller learns the count
 /// with a NULL array and a capacity of 0 (`GMC_STATUS_OK` only when there are no items).
 pub(crate) struct OutputArray<T> {
@@ -228,6 +228,22 @@ pub(crate) unsafe fn write_items<T>(
     unsafe { buffer.write(items) };
     Ok(())
 }
+
+/// The minimum `struct_size` of a caller-filled struct: the end of `$last`, the last field of
+/// its first published layout. A caller built against that header declares at least this; a
+/// later field comes after it. The one way every minimum is spelled.
+macro_rules! first_layout_size {
+    ($struct:ty, $last:ident) => {{
+        const fn size_of_pointee<F>(_: *const F) -> usize {
+            ::std::mem::size_of::<F>()
+        }
+        let layout = ::std::mem::MaybeUninit::<$struct>::uninit();
+        // SAFETY: only the field's address is taken, nothing is read.
+        ::std::mem::offset_of!($struct, $last)
+            + size_of_pointee(unsafe { &raw const (*layout.as_ptr()).$last })
+    }};
+}
+pub(crate) use first_layout_size;
 
 /// The `struct_size` a caller declared at the start of a struct, refused when below `minimum`
 /// (the first published layout).
@@ -299,4 +315,26 @@ pub(crate) fn item_at<'a, T>(items: &'a [T], index: usize, what: &str) -> Result
             format!("{index} is not below the {what} count {}", items.len()),
         )
     })
+}
+
+#[cfg(test)]
+mod tests {
+    /// A struct whose first layout ended at `b`, with a wider field appended later; only its
+    /// layout is measured.
+    #[repr(C)]
+    #[allow(dead_code)]
+    struct Grown {
+        struct_size: u32,
+        a: u32,
+        b: u32,
+        later: f64,
+    }
+
+    #[test]
+    fn the_first_layout_ends_at_its_last_field_not_where_the_next_one_starts() {
+        const FIRST: usize = first_layout_size!(Grown, b);
+        assert_eq!(FIRST, 12);
+        assert_eq!(std::mem::offset_of!(Grown, later), 16);
+        assert_eq!(first_layout_size!(Grown, later), std::mem::size_of::<Grown>());
+    }
 }

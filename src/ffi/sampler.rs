@@ -9,7 +9,7 @@ use super::callback::{CallbackLogDensity, Finalizer, LogDensityFn};
 use super::error::FfiError;
 use super::gmc_status;
 use super::handle::{self, Exclusive};
-use super::pointer::{Output, read_sized, read_slice};
+use super::pointer::{Output, first_layout_size, read_sized, read_slice};
 use super::sized_output::SizedOutput;
 use crate::kernel::{GaussianKernel, Kernel};
 use crate::sampler::{
@@ -147,10 +147,12 @@ struct CSampler {
     proposal_scale: f64,
 }
 
-/// The size of the first version of each versioned struct: sizes below are refused.
-const FIRST_OPTIONS_SIZE: usize = size_of::<gmc_sampler_options>();
-const FIRST_LOG_DENSITY_SIZE: usize = size_of::<gmc_log_density>();
-const FIRST_STATS_SIZE: usize = size_of::<gmc_sampler_stats>();
+/// The minimum `struct_size` of `gmc_sampler_options` (its only layout so far).
+const OPTIONS_MINIMUM_SIZE: usize = first_layout_size!(gmc_sampler_options, dart_covariances);
+/// The minimum `struct_size` of `gmc_log_density` (its only layout so far).
+const LOG_DENSITY_MINIMUM_SIZE: usize = first_layout_size!(gmc_log_density, destroy);
+/// The minimum `struct_size` of `gmc_sampler_stats` (its only layout so far).
+const STATS_MINIMUM_SIZE: usize = first_layout_size!(gmc_sampler_stats, kernel_width);
 
 impl Default for gmc_sampler_options {
     fn default() -> Self {
@@ -231,7 +233,7 @@ pub unsafe extern "C" fn gmc_sampler_new_euclidean(
                     evaluate: None,
                     destroy: None,
                 },
-                FIRST_LOG_DENSITY_SIZE,
+                LOG_DENSITY_MINIMUM_SIZE,
                 "target",
             )
         }?;
@@ -246,7 +248,7 @@ pub unsafe extern "C" fn gmc_sampler_new_euclidean(
                 read_sized(
                     options,
                     gmc_sampler_options::default(),
-                    FIRST_OPTIONS_SIZE,
+                    OPTIONS_MINIMUM_SIZE,
                     "options",
                 )
             }?
@@ -278,7 +280,7 @@ pub unsafe extern "C" fn gmc_sampler_new_euclidean(
 /// row-major) unless `samples` is NULL, and the statistics to `*stats` unless it is NULL.
 /// Later calls continue the chain.
 ///
-/// Fails with `GMC_STATUS_NULL_POINTER` (`s`), `GMC_STATUS_INVALID_ARGUMENT` (a `stats`
+/// Fails with `GMC_STATUS_NULL_POINTER` (`sampler`), `GMC_STATUS_INVALID_ARGUMENT` (a `stats`
 /// struct_size below the first version's, `iterations × dim` overflowing), before any work;
 /// `GMC_STATUS_CALLBACK_FAILED` when the callback returned nonzero, NaN or `+INFINITY` (the
 /// message gives the code or value and the iteration) or `GMC_STATUS_NUMERICAL_ERROR` (the
@@ -288,22 +290,22 @@ pub unsafe extern "C" fn gmc_sampler_new_euclidean(
 /// are. The chain stays at its last completed state, and a later call retries from there.
 ///
 /// # Safety
-/// `s` is NULL or a live sampler used by this thread alone; `samples` is NULL or valid for
+/// `sampler` is NULL or a live sampler used by this thread alone; `samples` is NULL or valid for
 /// `iterations × dim` doubles; `stats` is NULL or valid for its `struct_size` bytes.
 #[unsafe(no_mangle)]
 #[must_use]
 pub unsafe extern "C" fn gmc_sampler_run(
-    s: *mut gmc_sampler,
+    sampler: *mut gmc_sampler,
     iterations: usize,
     samples: *mut f64,
     stats: *mut gmc_sampler_stats,
 ) -> gmc_status {
     ffi_guard!({
         // SAFETY: per the function's contract.
-        let handle = unsafe { handle::borrow_mut(s, "s") }?;
+        let handle = unsafe { handle::borrow_mut(sampler, "sampler") }?;
         // SAFETY: per the function's contract.
-        let stats = unsafe { SizedOutput::new(stats, FIRST_STATS_SIZE, "stats") }?;
-        handle.inner.with_mut("s", |inner| {
+        let stats = unsafe { SizedOutput::new(stats, STATS_MINIMUM_SIZE, "stats") }?;
+        handle.inner.with_mut("sampler", |inner| {
             let dim = inner.sampler.space().dimension();
             let length = iterations.checked_mul(dim).ok_or_else(|| {
                 FfiError::invalid_argument("iterations", "iterations × dim overflows size_t")
@@ -331,12 +333,12 @@ pub unsafe extern "C" fn gmc_sampler_run(
 /// freed too. Must not be called twice for one sampler.
 ///
 /// # Safety
-/// `s` is NULL or a live sampler not used by another thread.
+/// `sampler` is NULL or a live sampler not used by another thread.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn gmc_sampler_free(s: *mut gmc_sampler) {
+pub unsafe extern "C" fn gmc_sampler_free(sampler: *mut gmc_sampler) {
     ffi_guard!((), {
         // SAFETY: per the function's contract.
-        unsafe { handle::free(s) }
+        unsafe { handle::free(sampler) }
     })
 }
 
