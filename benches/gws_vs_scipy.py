@@ -3,7 +3,7 @@
 fast path, on the very same contact sets (4 contacts x 8 cone edges, mu = 0.5).
 
 The script draws seeded contact sets, builds the wrenches with the contract's formula
-(DESIGN.md section 5) and times, per set,
+(docs/design.md, "Grasp quality") and times, per set,
 
     hull = ConvexHull(wrenches)
     offsets = hull.equations[:, -1]           # planes n.x + offset = 0, outward unit n

@@ -6,10 +6,10 @@
 // boxes and joint frames come from graspmc's handles (gmc_object_mesh,
 // gmc_gripper_link_collisions, gmc_gripper_joint_frame): no file is read twice.
 //
-// Conventions are graspmc's (DESIGN §6): metres; a grasp is the pose of the gripper frame in
-// the object frame; the object sits at the identity of the Bullet world; a contact is a point
-// on the object and the unit normal there pointing INTO the object (the direction the finger
-// pushes), both in the object frame.
+// Conventions are graspmc's (docs/design.md in the graspmc sources): metres; a grasp is the pose of
+// the gripper frame in the object frame; the object sits at the identity of the Bullet world; a
+// contact is a point on the object and the unit normal there pointing INTO the object (the
+// direction the finger pushes), both in the object frame.
 //
 // What one evaluation does, as graspmc's built-in evaluator does with parry:
 //   1. The open gripper (every finger at its open value) at the grasp: any box that intersects

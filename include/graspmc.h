@@ -1537,7 +1537,8 @@ GMC_MUST_USE gmc_status gmc_last_error_message(char *buffer, size_t capacity, si
 
 /**
  * Fills `options` with the built-in evaluator's defaults: μ = 0.5 with 8 cone edges, 0.5 mm
- * contact prediction, 4 contacts per finger, 1 mm scan steps refined to 1 µm.
+ * contact prediction, 4 contacts per finger, a 1 mm closing reach, revolute fingers stopping
+ * 1 µm short.
  *
  * # Safety
  * `options` is NULL or valid for writing one `gmc_evaluator_options`.
@@ -1964,8 +1965,8 @@ gmc_status gmc_gripper_link_poses(const struct gmc_gripper *gripper,
 GMC_MUST_USE gmc_status gmc_gws_params_default(struct gmc_gws_params *params);
 
 /**
- * The Grasp Wrench Space quality of `count` contacts (DESIGN §5; the values of GraspIt!,
- * Dex-Net and RobWork).
+ * The Grasp Wrench Space quality of `count` contacts (docs/design.md, "Grasp quality"; the
+ * values of GraspIt!, Dex-Net and RobWork).
  *
  * `count = 0` is valid and gives ε = 0; so do fewer than 7 wrenches and rank-deficient sets.
  * `GMC_STATUS_INVALID_ARGUMENT` names the offending contact index or field: NaN or infinite

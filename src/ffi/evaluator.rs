@@ -225,7 +225,8 @@ fn into_evaluator_handle(evaluator: Arc<dyn GraspEvaluator>) -> *const gmc_evalu
 }
 
 /// Fills `options` with the built-in evaluator's defaults: μ = 0.5 with 8 cone edges, 0.5 mm
-/// contact prediction, 4 contacts per finger, 1 mm scan steps refined to 1 µm.
+/// contact prediction, 4 contacts per finger, a 1 mm closing reach, revolute fingers stopping
+/// 1 µm short.
 ///
 /// # Safety
 /// `options` is NULL or valid for writing one `gmc_evaluator_options`.

@@ -182,8 +182,8 @@ pub unsafe extern "C" fn gmc_gws_params_default(params: *mut gmc_gws_params) -> 
     ffi_guard!({ unsafe { write_default(params, "params") } })
 }
 
-/// The Grasp Wrench Space quality of `count` contacts (DESIGN §5; the values of GraspIt!,
-/// Dex-Net and RobWork).
+/// The Grasp Wrench Space quality of `count` contacts (docs/design.md, "Grasp quality"; the
+/// values of GraspIt!, Dex-Net and RobWork).
 ///
 /// `count = 0` is valid and gives ε = 0; so do fewer than 7 wrenches and rank-deficient sets.
 /// `GMC_STATUS_INVALID_ARGUMENT` names the offending contact index or field: NaN or infinite

@@ -1,4 +1,5 @@
-//! `gmc_sampler`: an MCMC chain over R^d with a log-density callback (DESIGN §8).
+//! `gmc_sampler`: an MCMC chain over R^d with a log-density callback (docs/design.md,
+//! "Samplers" and "The C ABI").
 
 use std::ffi::c_void;
 use std::mem::size_of;

@@ -1,4 +1,4 @@
-//! The dual-quaternion kernel on poses (DESIGN §3).
+//! The dual-quaternion kernel on poses (docs/design.md, "The dual-quaternion kernel").
 
 use super::Kernel;
 use super::kernel_function::checked_width;

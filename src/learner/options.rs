@@ -14,7 +14,7 @@ use crate::sampler::{
 /// The post-burn-in iterations of the paper.
 pub const DEFAULT_ITERATIONS: usize = 1000;
 
-/// How much the rough sketch knows of valid grasps (DESIGN §4, "The learner").
+/// How much the rough sketch knows of valid grasps (docs/design.md, "The learner").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Bias {
     /// Random-walk proposals only, none of them a valid grasp.
@@ -87,8 +87,9 @@ impl WalkSteps {
     }
 }
 
-/// How the rough sketch is drawn (DESIGN §4): random-walk Metropolis–Hastings chains from the
-/// demonstrations, in turn, whose proposals (accepted or not) make the sketch.
+/// How the rough sketch is drawn (docs/design.md, "The learner"): random-walk
+/// Metropolis–Hastings chains from the demonstrations, in turn, whose proposals (accepted or
+/// not) make the sketch.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SketchOptions {
     /// How much of valid grasps the sketch holds.
@@ -174,7 +175,7 @@ pub struct LearnerOptions {
     pub sketch: SketchOptions,
     /// `c`, the kernel's translation weight (the paper sweeps 0 to 0.2).
     pub translation_weight: f64,
-    /// `u`, the kernel's length unit in metres (DESIGN §3).
+    /// `u`, the kernel's length unit in metres (docs/design.md, "The dual-quaternion kernel").
     pub kernel_length_unit: f64,
     /// The kernel width `ℓ`, or `None`: the median heuristic over the subsample.
     pub kernel_width: Option<f64>,

@@ -3,7 +3,8 @@
 //! With the seed's linearisation of the arc length, the squared distance is
 //! `D(x, z) = 2 − 2|⟨q, q_z⟩| + c |p − p_z|² / u²`: the rotation term is invariant under
 //! `q → −q` and near `x` equals `θ²/4` for a relative rotation angle `θ`; `u` is the length unit
-//! that makes `c` meaningful for positions in metres (DESIGN §3).
+//! that makes `c` meaningful for positions in metres (docs/design.md, "The dual-quaternion
+//! kernel").
 
 use super::Pose;
 
@@ -17,7 +18,8 @@ pub struct TranslationWeight {
 }
 
 impl Default for TranslationWeight {
-    /// The paper's middle weight `c = 0.05` with the length unit of DESIGN §3, one centimetre.
+    /// The paper's middle weight `c = 0.05` with the length unit of docs/design.md ("The
+    /// dual-quaternion kernel"), one centimetre.
     fn default() -> Self {
         Self {
             weight: 0.05,

@@ -64,9 +64,9 @@ pub struct GwsResult {
     pub path: GwsPath,
 }
 
-/// The Grasp Wrench Space quality of `contacts` (`DESIGN.md` §5): the L1 (Ferrari–Canny) hull
-/// of the primitive wrenches ([`primitive_wrenches`]) and ε, the distance from the origin to
-/// its boundary when the origin is strictly inside, else 0.
+/// The Grasp Wrench Space quality of `contacts` (docs/design.md, "Grasp quality"): the L1
+/// (Ferrari–Canny) hull of the primitive wrenches ([`primitive_wrenches`]) and ε, the distance
+/// from the origin to its boundary when the origin is strictly inside, else 0.
 ///
 /// Fewer than 7 wrenches (in particular no contact at all) or an affine rank below 6 give
 /// ε = 0 without error. Deterministic; a pure function, safe to call from many threads.

@@ -1,5 +1,5 @@
 //! Grasp Wrench Space (GWS) quality: the Ferrari–Canny L1 ε of a set of contacts
-//! (`DESIGN.md` §5, the same contract as GraspIt!, Dex-Net and RobWork).
+//! (docs/design.md, "Grasp quality": the same contract as GraspIt!, Dex-Net and RobWork).
 //!
 //! Each contact's linearised friction cone gives primitive wrenches `(f, (p − c_o) × f / ρ)`
 //! ([`primitive_wrenches`]); the GWS is their convex hull, and ε is the distance from the

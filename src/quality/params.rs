@@ -24,7 +24,7 @@ pub enum GwsMethod {
 /// Friction model, cone discretisation and torque normalisation of the Grasp Wrench Space.
 ///
 /// With `torsional_friction == 0.0` the wrenches are exactly those of the contract in
-/// `DESIGN.md` §5 (Ferrari–Canny L1 hull of linearised Coulomb cones).
+/// docs/design.md, "Grasp quality" (Ferrari–Canny L1 hull of linearised Coulomb cones).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GwsParams {
     /// Coulomb friction coefficient μ ≥ 0. Zero gives one wrench per contact (the normal force).

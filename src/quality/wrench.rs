@@ -1,4 +1,5 @@
-//! Contacts and the primitive wrenches of their linearised friction cones (`DESIGN.md` §5).
+//! Contacts and the primitive wrenches of their linearised friction cones (docs/design.md,
+//! "Grasp quality").
 
 use std::f64::consts::TAU;
 

@@ -1,4 +1,5 @@
-//! Generalized Darting Monte Carlo between regions around known modes, done as DESIGN §4 says
+//! Generalized Darting Monte Carlo between regions around known modes, done as docs/design.md
+//! ("Samplers") says
 //! (not as the seed's text prints it).
 
 use nalgebra::DMatrix;
@@ -157,8 +158,8 @@ impl<S: StateSpace> Darting<S> {
             .collect()
     }
 
-    /// One dart from `state` (DESIGN §4, steps 2–5). On a target error the chain stays at
-    /// `state`.
+    /// One dart from `state` (docs/design.md, "Samplers", steps 2–5). On a target error the
+    /// chain stays at `state`.
     pub fn step<R, T>(
         &self,
         rng: &mut R,

@@ -136,8 +136,9 @@ pub struct SamplerStats {
     pub elapsed: Duration,
 }
 
-/// A chain on a state space: the combined kernel of DESIGN §4 (with probability `P_check` a
-/// dart, else a local random-walk or Kameleon step), burn-in and statistics.
+/// A chain on a state space: the combined kernel of docs/design.md, "Samplers" (with
+/// probability `P_check` a dart, else a local random-walk or Kameleon step), burn-in and
+/// statistics.
 ///
 /// # Burn-in
 /// The first [`Sampler::run`] first runs `burn_in` iterations, during which

@@ -1,5 +1,5 @@
 //! MCMC Kameleon (kernel adaptive Metropolis–Hastings, Sejdinovic et al. 2014) on the chart of
-//! a state space, with the exact proposal ratio of DESIGN §4.
+//! a state space, with the exact proposal ratio of docs/design.md ("Samplers").
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -206,7 +206,7 @@ impl<S: StateSpace, K: Kernel<S::Point>> Kameleon<S, K> {
 
     /// `R(x) = diag(γ²) + ν² S² MᵀHM S²`, with `MᵀHM` the Gram matrix of the column-centred `M`
     /// (`O(n d²)`) and `S` the kernel's [`chart_unit`](Kernel::chart_unit)s (the identity for
-    /// the Gaussian kernel: then this is DESIGN §4's `diag(γ²) + ν² MᵀHM` exactly).
+    /// the Gaussian kernel: then this is the paper's `diag(γ²) + ν² MᵀHM` exactly).
     pub fn proposal_covariance(&self, x: &S::Point) -> DMatrix<f64> {
         let dimension = self.space.dimension();
         let count = self.subsample.len();

@@ -52,7 +52,7 @@ impl SymmetricProposal<DVector<f64>> for GaussianRandomWalk {
     }
 }
 
-/// The pose random walk of DESIGN §4: `p* ~ N(p, Σ_p)` and `q* = q ⊗ X` with
+/// The pose random walk of docs/design.md ("Samplers"): `p* ~ N(p, Σ_p)` and `q* = q ⊗ X` with
 /// `X ~ vMF((1,0,0,0), κ)`.
 #[derive(Clone, Debug)]
 pub struct PoseRandomWalk {
@@ -122,8 +122,9 @@ where
     Ok((next, info))
 }
 
-/// The rough sketch of DESIGN §4: runs `proposals` random-walk steps from `start` and returns
-/// every proposal with its log density, accepted or not, in order, and the chain's last state.
+/// The rough sketch of docs/design.md ("The learner"): runs `proposals` random-walk steps from
+/// `start` and returns every proposal with its log density, accepted or not, in order, and the
+/// chain's last state.
 pub fn rough_sketch<P, Q, T, R>(
     proposal: &Q,
     rng: &mut R,

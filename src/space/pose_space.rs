@@ -1,4 +1,5 @@
-//! Rigid poses R³ × SO(3) with the chart `x ⊕ δ = (p + δ_p, q ⊗ Exp(δ_r))` of DESIGN §2.
+//! Rigid poses R³ × SO(3) with the chart `x ⊕ δ = (p + δ_p, q ⊗ Exp(δ_r))` of docs/design.md,
+//! "Units, frames and poses".
 
 use nalgebra::Vector3;
 

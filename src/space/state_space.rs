@@ -34,7 +34,7 @@ pub trait StateSpace: Clone {
 
     /// Whether `δ` lies where the chart is one-to-one (`|δ_r| < π` on poses; all of R^d).
     ///
-    /// A proposed step outside counts as a rejection (DESIGN §4).
+    /// A proposed step outside counts as a rejection (docs/design.md, "Samplers").
     fn in_chart_domain(&self, delta: &Tangent) -> bool;
 
     /// The density of the reference measure in chart coordinates at `ξ`, relative to its value
