@@ -60,6 +60,9 @@ need_rust_components
 step "cargo fmt --check"
 cargo fmt --all -- --check
 
+step "the C and C++ blocks of README.md and docs/design.md compile as written, without a warning"
+bash scripts/check-snippets.sh
+
 # One optimised build with debug assertions (the `ci` profile) serves every step below. Clippy
 # takes the same profile so that the build scripts and proc macros it builds serve the tests
 # too (the dev profile optimises them, which made this step three times as long).
