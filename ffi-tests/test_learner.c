@@ -132,7 +132,15 @@ static void runs_continue_and_cancel(void) {
 
   memset(&stats, 0, sizeof stats);
   stats.struct_size = sizeof stats;
-  CHECK_OK(gmc_learner_stats(one, &stats));
+  {
+    /* The read-only calls take the learner const. */
+    const gmc_learner *reader = one;
+    CHECK_OK(gmc_learner_stats(reader, &stats));
+    CHECK_STATUS(gmc_learner_chain(reader, NULL, 0, &count), GMC_STATUS_BUFFER_TOO_SMALL, "holds 0 samples");
+    CHECK(count == ITERATIONS);
+    CHECK_STATUS(gmc_learner_grasps(reader, NULL, 0, &count), GMC_STATUS_BUFFER_TOO_SMALL, "holds 0 grasps");
+    CHECK(count == stats.distinct_grasps);
+  }
   CHECK(stats.iterations == ITERATIONS && stats.burn_in_iterations == 100);
   CHECK(stats.distinct_grasps == count);
   CHECK(stats.local_proposals + stats.darts_attempted == ITERATIONS);
