@@ -10,17 +10,17 @@
 //! - `quality_only`: the wrench-space quality of those poses' contacts by itself.
 //!
 //! The pairs: the bundled parallel-jaw gripper on the bundled pitcher, and the real grippers of
-//! ../shared/data with their hand-checked specs (tests/data/specs) on the YCB pitcher (15,728
-//! triangles): the Franka hand, the Robotiq 2F-85 and 2F-140, the Barrett BH-282 and the Schunk
-//! SDH. Demonstrations approach along each gripper's own approach axis; for the Robotiq, Barrett
-//! and Schunk hands with the gripper frame held back by the fingers' reach (the default depths,
-//! −2 to +1 cm, kept for the Franka hand, put a hand's palm into the object: no demonstration). Run
-//! with `cargo bench --bench evaluate`; `-- <name>` picks pairs, e.g. `-- robotiq`.
+//! ../shared/data with the specs inferred from their URDFs on the YCB pitcher (15,728
+//! triangles), demonstrated with the default search (each gripper's own approach axis and
+//! depths). Run with `cargo bench --bench evaluate`; `-- <name>` picks pairs, e.g.
+//! `-- robotiq`.
 
 use std::sync::Arc;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use graspmc::evaluate::{BuiltinEvaluator, BuiltinOptions, GraspEvaluator, GraspStatus, demonstrate};
+use graspmc::evaluate::{
+    BuiltinEvaluator, BuiltinOptions, DemonstrationOptions, GraspEvaluator, GraspStatus, demonstrate,
+};
 use graspmc::object::{GraspObject, ObjectOptions};
 use graspmc::pose::Pose;
 use graspmc::quality::{self, Contact};
@@ -30,7 +30,7 @@ use rand_chacha::ChaCha8Rng;
 #[path = "../tests/common/real_grippers.rs"]
 #[allow(dead_code)] // each user takes the part it needs
 mod real_grippers;
-use real_grippers::{REAL_GRIPPERS, demonstration_options, poses_around, real_gripper, ycb_pitcher};
+use real_grippers::{REAL_GRIPPERS, poses_around, real_gripper, ycb_pitcher};
 
 /// The poses of one gripper/object pair, sorted by verdict.
 struct PoseSets {
@@ -42,15 +42,9 @@ struct PoseSets {
 }
 
 /// The pose sets of a pair; `None` (said on stderr) when no demonstration is found.
-fn pose_sets(
-    evaluator: &BuiltinEvaluator,
-    object: &GraspObject,
-    long_fingers: bool,
-    seed: u64,
-) -> Option<PoseSets> {
+fn pose_sets(evaluator: &BuiltinEvaluator, object: &GraspObject, seed: u64) -> Option<PoseSets> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let options = demonstration_options(evaluator.gripper(), long_fingers);
-    let demos = match demonstrate(evaluator, object, &options, &mut rng) {
+    let demos = match demonstrate(evaluator, object, &DemonstrationOptions::default(), &mut rng) {
         Ok(demos) => demos,
         Err(error) => {
             eprintln!("no poses: the demonstration search failed: {error}");
@@ -90,14 +84,8 @@ fn pose_sets(
     Some(sets)
 }
 
-fn bench_pair(
-    c: &mut Criterion,
-    name: &str,
-    evaluator: BuiltinEvaluator,
-    object: Arc<GraspObject>,
-    long_fingers: bool,
-) {
-    let Some(sets) = pose_sets(&evaluator, &object, long_fingers, 5) else {
+fn bench_pair(c: &mut Criterion, name: &str, evaluator: BuiltinEvaluator, object: Arc<GraspObject>) {
+    let Some(sets) = pose_sets(&evaluator, &object, 5) else {
         return;
     };
     let mut group = c.benchmark_group(format!("evaluate/{name}"));
@@ -141,16 +129,10 @@ fn real_grippers_on_ycb_pitcher(c: &mut Criterion) {
         eprintln!("skipping the real grippers: ../shared/data not found");
         return;
     };
-    for (name, long_fingers) in REAL_GRIPPERS {
+    for name in REAL_GRIPPERS {
         let gripper = real_gripper(name).expect("the gripper loads");
         let evaluator = BuiltinEvaluator::new(gripper, object.clone(), BuiltinOptions::default()).unwrap();
-        bench_pair(
-            c,
-            &format!("{name}_ycb_pitcher"),
-            evaluator,
-            object.clone(),
-            long_fingers,
-        );
+        bench_pair(c, &format!("{name}_ycb_pitcher"), evaluator, object.clone());
     }
 }
 
@@ -162,7 +144,7 @@ fn bundled_gripper_on_bundled_pitcher(c: &mut Criterion) {
     );
     let evaluator =
         BuiltinEvaluator::new(Arc::new(gripper), object.clone(), BuiltinOptions::default()).unwrap();
-    bench_pair(c, "bundled_pitcher", evaluator, object, false);
+    bench_pair(c, "bundled_pitcher", evaluator, object);
 }
 
 criterion_group!(

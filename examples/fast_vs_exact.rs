@@ -7,14 +7,14 @@
 
 use std::sync::Arc;
 
-use graspmc::evaluate::{BuiltinEvaluator, BuiltinOptions, demonstrate};
+use graspmc::evaluate::{BuiltinEvaluator, BuiltinOptions, DemonstrationOptions, demonstrate};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 #[path = "../tests/common/real_grippers.rs"]
 #[allow(dead_code)] // each user takes the part it needs
 mod real_grippers;
-use real_grippers::{REAL_GRIPPERS, compare, demonstration_options, poses_around, real_gripper, ycb_pitcher};
+use real_grippers::{REAL_GRIPPERS, compare, poses_around, real_gripper, ycb_pitcher};
 
 fn main() {
     let mut arguments = std::env::args().skip(1);
@@ -31,7 +31,7 @@ fn main() {
         "| gripper × YCB pitcher | poses | same verdict | fast V/C/N/F | exact V/C/N/F | both valid | ε within 1e-6 | ε within 5 % | median Δε/ε | fast ms/eval | exact ms/eval |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
-    for (name, long_fingers) in REAL_GRIPPERS {
+    for name in REAL_GRIPPERS {
         if !chosen.is_empty() && !chosen.iter().any(|c| c == name) {
             continue;
         }
@@ -43,13 +43,8 @@ fn main() {
         };
         let exact = BuiltinEvaluator::new(gripper.clone(), Arc::clone(&object), exact_options).unwrap();
         let mut rng = ChaCha8Rng::seed_from_u64(7);
-        let demos = demonstrate(
-            &fast,
-            &object,
-            &demonstration_options(&gripper, long_fingers),
-            &mut rng,
-        )
-        .expect("demonstrations");
+        let demos =
+            demonstrate(&fast, &object, &DemonstrationOptions::default(), &mut rng).expect("demonstrations");
         let poses = poses_around(&demos, count, &mut rng);
         let agreement = compare(&fast, &exact, &poses);
         let totals = |by_fast: bool| {

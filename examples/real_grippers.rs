@@ -6,43 +6,34 @@
 //!     cargo run --release --example real_grippers -- [gripper ...]
 
 use std::ops::ControlFlow;
-use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
 
 use graspmc::evaluate::{BuiltinEvaluator, BuiltinOptions, DemonstrationOptions, demonstrate_with_progress};
-use graspmc::gripper::{Gripper, UrdfOptions};
 use graspmc::learner::{Bias, DEFAULT_ITERATIONS, Learner, LearnerOptions};
 use graspmc::object::{GraspObject, ObjectOptions};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-const GRIPPERS: [&str; 8] = [
-    "franka_hand",
-    "robotiq_2f_85",
-    "robotiq_2f_140",
-    "barrett_bh282",
-    "schunk_sdh",
-    "pr2_gripper",
-    "baxter_electric_gripper",
-    "wsg_50",
-];
+#[path = "../tests/common/real_grippers.rs"]
+#[allow(dead_code)] // each user takes the part it needs
+mod real_grippers;
+use real_grippers::{REAL_GRIPPERS, real_gripper, shared_data};
 
 const OBJECTS: [&str; 2] = ["019_pitcher_base.obj", "024_bowl.obj"];
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data");
+    let data = shared_data().ok_or("../shared/data not found")?;
     let chosen: Vec<String> = std::env::args().skip(1).collect();
     println!(
         "| gripper | object | fingers | demonstrations: evaluations (s) | learning: evaluations/s | learned grasps | spread (cm²) |"
     );
     println!("|---|---|---|---|---|---|---|");
-    for name in GRIPPERS
+    for name in REAL_GRIPPERS
         .iter()
         .filter(|name| chosen.is_empty() || chosen.iter().any(|c| c == *name))
     {
-        let urdf = data.join(format!("grippers/{name}/{name}.urdf"));
-        let gripper = Arc::new(Gripper::from_urdf_file(&urdf, None, &UrdfOptions::default())?);
+        let gripper = real_gripper(name).ok_or("../shared/data not found")?;
         for file in OBJECTS {
             let object = Arc::new(GraspObject::load(
                 &data.join("objects").join(file),

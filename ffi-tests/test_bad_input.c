@@ -602,7 +602,16 @@ static void bad_evaluator_input(void) {
   demonstration.tilt_rings = 0;
   demonstration.rolls = 1;
   demonstration.depth_steps = 1;
+  /* An explicit depth range: NaN in one end only is refused; NaN in both is the gripper's. */
+  demonstration.min_depth = -0.01;
+  demonstration.max_depth = 0.01;
   demonstrate.defaults = &demonstration;
+  {
+    const double gripper_depths[2] = {NAN, NAN};
+    CHECK(offsetof(gmc_demonstration_options, max_depth) == offsetof(gmc_demonstration_options, min_depth) + 8);
+    check_value(&demonstrate, offsetof(gmc_demonstration_options, min_depth), gripper_depths, sizeof gripper_depths,
+                "min_depth = max_depth = NaN", GMC_STATUS_OK, "");
+  }
   CHECK_NON_FINITE_FIELD(&demonstrate, gmc_demonstration_options, approach_axis, "approach_axis");
   CHECK_NON_FINITE_FIELD(&demonstrate, gmc_demonstration_options, max_tilt, "max_tilt");
   CHECK_NON_FINITE_FIELD(&demonstrate, gmc_demonstration_options, min_depth, "min_depth");

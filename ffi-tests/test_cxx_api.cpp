@@ -7,7 +7,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <thread>
 #include <type_traits>
@@ -363,8 +365,44 @@ void demonstrations() {
   }
   const std::vector<graspmc::Demonstration> again = graspmc::demonstrate(evaluator, object, options);
   CHECK(again.size() == demos.size() && std::memcmp(again.data(), demos.data(), sizeof(demos[0]) * demos.size()) == 0);
+
+  // With progress: the same demonstrations, every evaluation reported, statistics that add up.
+  std::vector<graspmc::DemonstrationProgress> reports;
+  const graspmc::DemonstrationOutcome outcome = graspmc::demonstrate_with_progress(
+      evaluator, object, options, [&](const graspmc::DemonstrationProgress &progress) {
+        reports.push_back(progress);
+        return true;
+      });
+  CHECK(outcome.status == GMC_STATUS_OK && outcome.demonstrations.size() == demos.size());
+  CHECK(std::memcmp(outcome.demonstrations.data(), demos.data(), sizeof(demos[0]) * demos.size()) == 0);
+  const graspmc::DemonstrationStatistics &stats = outcome.statistics;
+  CHECK(stats.evaluations > 0 && reports.size() >= stats.evaluations);
+  CHECK(stats.evaluations == stats.evaluations_valid + stats.evaluations_collision + stats.evaluations_no_contact +
+                                 stats.evaluations_no_force_closure + stats.evaluations_unscored);
+  CHECK(reports.back().evaluations == stats.evaluations && reports.back().count == 3 && !stats.exhausted);
+  for (std::size_t k = 1; k < reports.size(); k++) CHECK(reports[k].evaluations >= reports[k - 1].evaluations);
+
+  // Stopped by the progress function: what was found until then, no error.
+  const graspmc::DemonstrationOutcome stopped = graspmc::demonstrate_with_progress(
+      evaluator, object, options,
+      [](const graspmc::DemonstrationProgress &progress) { return progress.evaluations < 10; });
+  CHECK(stopped.status == GMC_STATUS_CANCELLED && stopped.statistics.evaluations == 10);
+  CHECK(stopped.demonstrations.size() <= 3);
+  // A throw in it comes through.
+  CHECK_BOOM(graspmc::demonstrate_with_progress(evaluator, object, options,
+                                                [](const graspmc::DemonstrationProgress &) -> bool { throw Boom{41}; }),
+             41);
+  // Too few surface points searched: incomplete, with those found and the statistics.
+  graspmc::DemonstrationOptions short_search = options;
+  short_search.count = 50;
+  short_search.max_surface_points = 2;
+  const graspmc::DemonstrationOutcome incomplete = graspmc::demonstrate_with_progress(evaluator, object, short_search);
+  CHECK(incomplete.status == GMC_STATUS_INCOMPLETE && incomplete.demonstrations.size() <= 2);
+  CHECK(incomplete.statistics.searched == 2 && !incomplete.statistics.exhausted);
+
   options.rolls = 0;
   CHECK_ERROR(graspmc::demonstrate(evaluator, object, options), GMC_STATUS_INVALID_ARGUMENT, "options");
+  CHECK_ERROR(graspmc::demonstrate_with_progress(evaluator, object, options), GMC_STATUS_INVALID_ARGUMENT, "options");
 }
 
 void quality_callback() {
@@ -589,6 +627,28 @@ void learner() {
   options.sketch_size = 100;
   options.seed = 4;
 
+  // Created with progress: the sketch's proposals reported, the same learner as create()'s.
+  std::vector<graspmc::LearnerProgress> sketch_reports;
+  std::optional<graspmc::Learner> watched = graspmc::Learner::create_with_progress(
+      evaluator, demonstrations, options, [&](const graspmc::LearnerProgress &progress) {
+        sketch_reports.push_back(progress);
+        return true;
+      });
+  CHECK(watched.has_value() && !sketch_reports.empty());
+  for (const graspmc::LearnerProgress &progress : sketch_reports) {
+    CHECK(progress.phase == GMC_LEARNER_PHASE_SKETCH && progress.sketch_size == 100 && progress.sketch_points <= 100);
+  }
+  CHECK(sketch_reports.back().sketch_points == 100);
+  CHECK(watched->run(20));
+  // Stopped: no learner; a throw comes through.
+  std::size_t sketch_calls = 0;
+  CHECK(!graspmc::Learner::create_with_progress(evaluator, demonstrations, options,
+                                                [&](const graspmc::LearnerProgress &) { return ++sketch_calls < 5; }));
+  CHECK(sketch_calls == 5);
+  CHECK_BOOM(graspmc::Learner::create_with_progress(evaluator, demonstrations, options,
+                                                    [](const graspmc::LearnerProgress &) -> bool { throw Boom{42}; }),
+             42);
+
   graspmc::Learner learner = graspmc::Learner::create(evaluator, demonstrations, options);
   std::vector<graspmc::LearnerProgress> reports;
   CHECK(!learner.run(300, [&](const graspmc::LearnerProgress &progress) {
@@ -600,6 +660,9 @@ void learner() {
   CHECK(learner.run(60));
   const std::vector<graspmc::ChainSample> chain = learner.chain();
   CHECK(chain.size() == 100);
+  const std::vector<graspmc::ChainSample> watched_chain = watched->chain();
+  CHECK(watched_chain.size() == 20 &&
+        std::memcmp(watched_chain.data(), chain.data(), sizeof(chain[0]) * watched_chain.size()) == 0);
   for (const graspmc::ChainSample &sample : chain) CHECK(sample.quality > 0.0);
   const std::vector<graspmc::LearnedGrasp> grasps = learner.grasps();
   const graspmc::LearnerStatistics stats = learner.stats();

@@ -562,11 +562,13 @@ typedef struct gmc_demonstration_options {
   uint32_t rolls;
   /**
    * Nearest position of the gripper frame along the approach, from the surface point
-   * (metres; negative = outside).
+   * (metres; negative = outside); NaN here and in `max_depth` (the default): the range of
+   * the built-in evaluator's gripper, from its fingertips short of the surface point to its
+   * palm at it (2 cm outside to 1 cm inside for callback evaluators).
    */
   double min_depth;
   /**
-   * Farthest position.
+   * Farthest position; NaN with `min_depth`.
    */
   double max_depth;
   /**
@@ -1613,9 +1615,9 @@ gmc_status gmc_evaluator_evaluate(const struct gmc_evaluator *evaluator,
 
 /**
  * Fills `options` with the defaults of `gmc_demonstrate`: 5 demonstrations 2 cm apart, seed
- * 0, the gripper's approach axis (all zero), tilts up to 40° in 2 rings of 6, 8 rolls, depths
- * −2 to +1 cm in 4 steps, surface points down to 5 mm apart, searched until the surface is
- * exhausted.
+ * 0, the gripper's approach axis (all zero), tilts up to 40° in 2 rings of 6, 8 rolls, the
+ * gripper's depth range (NaN) in 5 steps, surface points down to 5 mm apart, searched until
+ * the surface is exhausted.
  *
  * # Safety
  * `options` is NULL or valid for writing one `gmc_demonstration_options`.

@@ -36,6 +36,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -72,6 +73,10 @@ using GraspResult = gmc_grasp_result;
 using DemonstrationOptions = gmc_demonstration_options;
 /// A demonstrated grasp (see gmc_demonstration).
 using Demonstration = gmc_demonstration;
+/// Where a demonstration search is (see gmc_demonstration_progress).
+using DemonstrationProgress = gmc_demonstration_progress;
+/// What a demonstration search did (see gmc_demonstration_statistics).
+using DemonstrationStatistics = gmc_demonstration_statistics;
 /// How a sampler sets up its chain (see gmc_sampler_options).
 using SamplerOptions = gmc_sampler_options;
 /// What a sampler has done (see gmc_sampler_stats).
@@ -167,6 +172,15 @@ int32_t guard_callback(Body &&body) noexcept {
     pending_exception = std::current_exception();
     return callback_threw;
   }
+}
+
+/// A progress callback for C calling the `std::function<bool(const Progress &)>` that
+/// `user_data` points to: 0 to go on, 1 to stop, callback_threw with the exception kept.
+template <typename Progress>
+int32_t progress_trampoline(void *user_data, const Progress *progress) noexcept {
+  return guard_callback([&]() -> int32_t {
+    return (*static_cast<const std::function<bool(const Progress &)> *>(user_data))(*progress) ? 0 : 1;
+  });
 }
 
 /// The user_data of a C callback: owns the caller's function; `destroy` deletes it.
@@ -768,6 +782,51 @@ class Evaluator : public detail::UniqueHandle<const gmc_evaluator, gmc_evaluator
   return demonstrations;
 }
 
+/// Called after every evaluation of demonstrate_with_progress() and every surface point it
+/// passes over; return false to stop the search there.
+using DemonstrationProgressFunction = std::function<bool(const DemonstrationProgress &)>;
+
+/// What demonstrate_with_progress() found, with what the search did.
+struct DemonstrationOutcome {
+  /// The demonstrations found: `options.count` of them when `status` is GMC_STATUS_OK.
+  std::vector<Demonstration> demonstrations;
+  /// What the search did.
+  DemonstrationStatistics statistics;
+  /// GMC_STATUS_OK (all found), GMC_STATUS_INCOMPLETE (the surface or `max_surface_points`
+  /// ran out first) or GMC_STATUS_CANCELLED (`progress` returned false).
+  gmc_status status;
+};
+
+/// As demonstrate(), calling `progress` (unless empty) after every evaluation and every surface
+/// point passed over (gmc_demonstrate_with_progress). Fewer found than asked, or a search
+/// stopped by `progress`, is no error: the outcome holds what was found, the statistics and
+/// the status. An exception from `progress` or from a callback evaluator stops the search and
+/// propagates; other failures throw Error.
+[[nodiscard]] inline DemonstrationOutcome demonstrate_with_progress(
+    const Evaluator &evaluator, const Object &object,
+    const DemonstrationOptions &options = demonstration_options_default(),
+    const DemonstrationProgressFunction &progress = {}) {
+  DemonstrationOutcome outcome{std::vector<Demonstration>(options.count), DemonstrationStatistics{}, GMC_STATUS_OK};
+  outcome.statistics.struct_size = sizeof(DemonstrationStatistics);
+  std::size_t count = 0;
+  const DemonstrationProgressFunction *function = progress ? &progress : nullptr;
+  const gmc_status status = gmc_demonstrate_with_progress(
+      evaluator.get(), object.get(), &options, outcome.demonstrations.data(), outcome.demonstrations.size(), &count,
+      &outcome.statistics, function ? &detail::progress_trampoline<DemonstrationProgress> : nullptr,
+      const_cast<DemonstrationProgressFunction *>(function));
+  if (status == GMC_STATUS_CANCELLED && detail::pending_exception) {
+    std::rethrow_exception(std::exchange(detail::pending_exception, nullptr));
+  }
+  if (status == GMC_STATUS_INCOMPLETE || status == GMC_STATUS_CANCELLED) {
+    detail::pending_exception = nullptr;
+  } else {
+    detail::check(status);  // rethrows a callback evaluator's exception
+  }
+  outcome.demonstrations.resize(count);
+  outcome.status = status;
+  return outcome;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Samplers
 
@@ -883,6 +942,29 @@ class Learner : public detail::UniqueHandle<gmc_learner, gmc_learner_free> {
     return Learner(handle);
   }
 
+  /// As create(), calling `progress` (unless empty) after every proposal of the rough sketch
+  /// (phase GMC_LEARNER_PHASE_SKETCH; gmc_learner_new_with_progress). Empty when `progress`
+  /// returned false: no learner is made then. An exception from `progress` or the evaluator
+  /// propagates.
+  [[nodiscard]] static std::optional<Learner> create_with_progress(const Evaluator &evaluator,
+                                                                   const std::vector<Pose> &demonstrations,
+                                                                   const LearnerOptions &options,
+                                                                   const ProgressFunction &progress) {
+    const ProgressFunction *function = progress ? &progress : nullptr;
+    gmc_learner *handle = nullptr;
+    const gmc_status status = gmc_learner_new_with_progress(
+        evaluator.get(), demonstrations.data(), demonstrations.size(), &options,
+        function ? &detail::progress_trampoline<LearnerProgress> : nullptr, const_cast<ProgressFunction *>(function),
+        &handle);
+    if (status == GMC_STATUS_CANCELLED) {
+      std::exception_ptr pending = std::exchange(detail::pending_exception, nullptr);
+      if (pending) std::rethrow_exception(pending);
+      return std::nullopt;
+    }
+    detail::check(status);
+    return Learner(handle);
+  }
+
   /// Runs the burn-in (on the first run) and `iterations` post-burn-in iterations
   /// (gmc_learner_run), calling `progress` after each unless it is empty. Returns true when
   /// every iteration ran, false when `progress` returned false (the iterations done stand; a
@@ -890,8 +972,9 @@ class Learner : public detail::UniqueHandle<gmc_learner, gmc_learner_free> {
   /// propagates; the chain so far stands then too.
   bool run(std::size_t iterations, const ProgressFunction &progress = {}) {
     const ProgressFunction *function = progress ? &progress : nullptr;
-    const gmc_status status = gmc_learner_run(get(), iterations, function ? &progress_trampoline : nullptr,
-                                              const_cast<ProgressFunction *>(function));
+    const gmc_status status =
+        gmc_learner_run(get(), iterations, function ? &detail::progress_trampoline<LearnerProgress> : nullptr,
+                        const_cast<ProgressFunction *>(function));
     if (status == GMC_STATUS_CANCELLED) {
       std::exception_ptr pending = std::exchange(detail::pending_exception, nullptr);
       if (pending) std::rethrow_exception(pending);
@@ -916,14 +999,6 @@ class Learner : public detail::UniqueHandle<gmc_learner, gmc_learner_free> {
   }
 
  private:
-  /// gmc_learner_progress_fn: 0 to go on, 1 to stop, detail::callback_threw with the
-  /// exception kept.
-  static int32_t progress_trampoline(void *user_data, const gmc_learner_progress *progress) noexcept {
-    return detail::guard_callback([&]() -> int32_t {
-      return (*static_cast<const ProgressFunction *>(user_data))(*progress) ? 0 : 1;
-    });
-  }
-
   /// Copies a list through a gmc_learner_* copy function with the buffer-too-small protocol.
   template <typename Item, typename Copy>
   std::vector<Item> copy_items(Copy copy) const {

@@ -4,6 +4,9 @@
 //! The tests that demonstrate, learn or run the experiment are slow in a debug build and run
 //! in release only (`cargo test --release --test cli -- --include-ignored`).
 
+mod contact_support;
+mod mesh_support;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::Arc;
@@ -700,4 +703,72 @@ fn the_readme_commands_work() {
         let (_, rows) = read_csv(&dir.path().join("demos.csv"));
         assert_eq!(rows.len(), 5, "seed {seed}");
     }
+}
+
+#[test]
+fn exact_link_meshes_reaches_the_evaluator_of_every_evaluating_command() {
+    for command in ["learn", "demos", "experiment", "evaluate"] {
+        let help = graspmc_ok(&[command, "--help"]);
+        assert!(help.contains("--exact-link-meshes"), "{command}: {help}");
+    }
+    // `evaluate` with the flag writes the exact-mesh evaluator's verdicts: poses near the
+    // bundled pan with the Robotiq 2F-85, whose links are meshes, over its own depth range.
+    let data = mesh_support::required_shared_data();
+    let urdf = data.join("grippers/robotiq_2f_85/robotiq_2f_85.urdf");
+    let gripper = Arc::new(
+        graspmc::gripper::Gripper::from_urdf_file(&urdf, None, &graspmc::gripper::UrdfOptions::default())
+            .unwrap(),
+    );
+    let object =
+        Arc::new(GraspObject::from_mesh(object_mesh("pan").unwrap(), &ObjectOptions::default()).unwrap());
+    let depths = graspmc::evaluate::gripper_depth_range(&gripper.approach_reach());
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(8);
+    let poses = contact_support::poses_near_surface(&object, &gripper, depths, 40, &mut rng);
+    let dir = tempfile::tempdir().unwrap();
+    let poses_path = dir.path().join("poses.csv");
+    let rows: Vec<String> = poses
+        .iter()
+        .map(|pose| {
+            let [x, y, z] = pose.position_array();
+            let [qw, qx, qy, qz] = pose.orientation_wxyz();
+            format!("{x:?},{y:?},{z:?},{qw:?},{qx:?},{qy:?},{qz:?}")
+        })
+        .collect();
+    std::fs::write(&poses_path, format!("{POSE_HEADER}\n{}\n", rows.join("\n"))).unwrap();
+    let out = dir.path().join("exact.csv");
+    graspmc_ok(&[
+        "evaluate",
+        path_arg(&poses_path),
+        "--gripper",
+        path_arg(&urdf),
+        "--object",
+        "pan",
+        "--exact-link-meshes",
+        "-o",
+        path_arg(&out),
+    ]);
+    let (header, written) = read_csv(&out);
+    let exact_options = BuiltinOptions {
+        exact_link_meshes: true,
+        ..BuiltinOptions::default()
+    };
+    let exact = BuiltinEvaluator::new(gripper.clone(), object.clone(), exact_options).unwrap();
+    let fast = BuiltinEvaluator::new(gripper, object, BuiltinOptions::default()).unwrap();
+    let mut differs_from_fast = 0;
+    for (row, pose) in written.iter().zip(&poses) {
+        let expected = exact.evaluate(pose).unwrap();
+        let quality: f64 = row[column(&header, "quality")].parse().unwrap();
+        assert_eq!(quality.to_bits(), expected.quality.to_bits(), "{row:?}");
+        assert_eq!(
+            row[column(&header, "contacts")],
+            expected.contacts.len().to_string()
+        );
+        differs_from_fast += usize::from(fast.evaluate(pose).unwrap() != expected);
+    }
+    assert_eq!(written.len(), poses.len());
+    // The flag matters on these poses: the convex stand-ins give other results on some.
+    assert!(
+        differs_from_fast > 0,
+        "the exact and the fast evaluator agree on every pose"
+    );
 }

@@ -4,6 +4,7 @@
 //! with quality callbacks, how the search covers the surface, when it is exhausted, what it
 //! counts, and how it is cancelled.
 
+mod contact_support;
 mod mesh_support;
 
 use std::ops::ControlFlow;
@@ -12,9 +13,10 @@ use std::sync::Arc;
 use graspmc::evaluate::{
     BuiltinEvaluator, BuiltinOptions, DemonstrationError, DemonstrationOptions, DemonstrationStats,
     GraspEvaluator, GraspStatus, QualityCallbackEvaluator, demonstrate, demonstrate_with_progress,
+    gripper_depth_range,
 };
 use graspmc::geometry::TriangleMesh;
-use graspmc::gripper::{Gripper, UrdfOptions};
+use graspmc::gripper::{ApproachReach, Gripper, UrdfOptions};
 use graspmc::object::{GraspObject, ObjectOptions};
 use graspmc::pose::Pose;
 use nalgebra::Vector3;
@@ -132,7 +134,7 @@ fn one_pose_per_point(count: usize) -> DemonstrationOptions {
         count,
         tilt_rings: 0,
         rolls: 1,
-        depth_range: (0.0, 0.0),
+        depth_range: Some((0.0, 0.0)),
         depth_steps: 1,
         ..DemonstrationOptions::default()
     }
@@ -265,8 +267,9 @@ fn progress_follows_every_evaluation_and_a_break_cancels_the_search() {
     let last = reports.last().unwrap();
     assert_eq!((last.found, last.count), (found.len(), 5));
     assert_eq!(last.surface_points, stats.surface_points);
-    // 416 poses a point: the third point was being searched.
-    assert_eq!(stats.searched + stats.skipped, 3);
+    // 520 poses a point (13 directions × 8 rolls × 5 depths): the second point was being
+    // searched.
+    assert_eq!(stats.searched + stats.skipped, 2);
     assert!(
         reports
             .windows(2)
@@ -342,5 +345,90 @@ fn both_faces_of_the_thin_plate_are_covered_as_densely() {
             "{under} points under the well, {top} on it; at least {packed:.0} each"
         );
         eprintln!("{under} points under the well, {top} on it (at least {packed:.0} each)");
+    }
+}
+
+/// The built-in evaluator, keeping every pose it was asked about.
+struct Recording {
+    evaluator: BuiltinEvaluator,
+    poses: std::sync::Mutex<Vec<Pose>>,
+}
+
+impl GraspEvaluator for Recording {
+    fn evaluate(
+        &self,
+        grasp: &Pose,
+    ) -> Result<graspmc::evaluate::GraspEvaluation, graspmc::evaluate::EvaluateError> {
+        self.poses.lock().unwrap().push(*grasp);
+        self.evaluator.evaluate(grasp)
+    }
+
+    fn approach_axis(&self) -> Option<nalgebra::Unit<Vector3<f64>>> {
+        self.evaluator.approach_axis()
+    }
+
+    fn approach_reach(&self) -> Option<ApproachReach> {
+        self.evaluator.approach_reach()
+    }
+}
+
+#[test]
+fn the_default_depths_run_from_the_fingertips_short_of_the_point_to_the_palm_at_it() {
+    // The box gripper of the C tests: palm top 3.5 cm below the TCP (the gripper frame),
+    // fingertips 2.5 cm above it; and the same with fingers that are triangle meshes.
+    let scratch = mesh_support::ScratchDir::new("default-depths");
+    let boxes = Gripper::from_urdf_file(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("ffi-tests/data/box_gripper.urdf"),
+        None,
+        &UrdfOptions::default(),
+    )
+    .unwrap();
+    let meshes = contact_support::mesh_finger_gripper(&scratch);
+    for gripper in [&boxes, meshes.as_ref()] {
+        let reach = gripper.approach_reach();
+        assert!((reach.fingertips - 0.025).abs() < 1e-9, "{reach:?}");
+        assert!((reach.palm + 0.035).abs() < 1e-9, "{reach:?}");
+        // Fingers 6 cm long: tips 1.5 cm short of the point, to the palm at it.
+        let (near, far) = gripper_depth_range(&reach);
+        assert!(
+            (near + 0.04).abs() < 1e-9 && (far - 0.035).abs() < 1e-9,
+            "{near} {far}"
+        );
+    }
+    // A palm that reaches as far as the fingertips still leaves 1 cm of depths.
+    let flush = ApproachReach {
+        fingertips: 0.01,
+        palm: 0.02,
+    };
+    assert_eq!(gripper_depth_range(&flush), (-0.0125, 0.0));
+
+    // The search places the frame at those depths: 5 along the normal of one surface point.
+    let cube = mesh_support::cube(0.04, &Pose::identity());
+    let recording = Recording {
+        evaluator: BuiltinEvaluator::new(Arc::new(boxes), cube.clone(), BuiltinOptions::default()).unwrap(),
+        poses: std::sync::Mutex::new(Vec::new()),
+    };
+    let options = DemonstrationOptions {
+        tilt_rings: 0,
+        rolls: 1,
+        max_surface_points: Some(1),
+        ..DemonstrationOptions::default()
+    };
+    let error = demonstrate(&recording, &cube, &options, &mut ChaCha8Rng::seed_from_u64(3)).unwrap_err();
+    let DemonstrationError::TooFew { stats, .. } = error else {
+        panic!("{error}")
+    };
+    let poses = recording.poses.lock().unwrap();
+    assert_eq!((stats.searched, poses.len()), (1, 5));
+    // Along the approach direction, inwards by 7.5 cm / 4 a step from 4 cm outside a point
+    // of the cube's surface.
+    let inward = poses[0].orientation() * recording.approach_axis().unwrap().into_inner();
+    let point = poses[0].position() + inward * 0.04;
+    assert!((point.abs().max() - 0.02).abs() < 1e-9, "{point}");
+    for (k, pose) in poses.iter().enumerate() {
+        let offset = pose.position() - point;
+        let expected = -0.04 + 0.075 * k as f64 / 4.0;
+        assert!((offset.dot(&inward) - expected).abs() < 1e-9, "{k}: {offset}");
+        assert!(offset.cross(&inward).norm() < 1e-9, "{k}: {offset}");
     }
 }

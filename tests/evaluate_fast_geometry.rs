@@ -3,7 +3,9 @@
 
 use std::sync::Arc;
 
-use graspmc::evaluate::{BuiltinEvaluator, BuiltinOptions, GraspEvaluator, GraspStatus, demonstrate};
+use graspmc::evaluate::{
+    BuiltinEvaluator, BuiltinOptions, DemonstrationOptions, GraspEvaluator, GraspStatus, demonstrate,
+};
 use graspmc::gripper::ShapeRepresentation;
 use graspmc::pose::Pose;
 use nalgebra::Vector3;
@@ -13,7 +15,7 @@ use rand_chacha::ChaCha8Rng;
 #[path = "common/real_grippers.rs"]
 #[allow(dead_code)] // each user takes the part it needs
 mod real_grippers;
-use real_grippers::{compare, demonstration_options, poses_around, real_gripper, ycb_pitcher};
+use real_grippers::{compare, poses_around, real_gripper, ycb_pitcher};
 
 #[test]
 fn franka_fast_and_exact_verdicts_agree_on_poses_around_demonstrations() {
@@ -38,7 +40,7 @@ fn franka_fast_and_exact_verdicts_agree_on_poses_around_demonstrations() {
     };
     let exact = BuiltinEvaluator::new(gripper.clone(), Arc::clone(&object), exact_options).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(3);
-    let demos = demonstrate(&fast, &object, &demonstration_options(&gripper, false), &mut rng).unwrap();
+    let demos = demonstrate(&fast, &object, &DemonstrationOptions::default(), &mut rng).unwrap();
     let poses = poses_around(&demos, 200, &mut rng);
     let agreement = compare(&fast, &exact, &poses);
     eprintln!("{agreement:?}");
@@ -71,43 +73,4 @@ fn parallel_fingers_closing_on_nothing_stop_on_each_other() {
         right > -0.7 + 1e-4 && right < -0.6,
         "the right finger stopped at {right}"
     );
-}
-
-/// Every gripper of ../shared/data.
-const SHARED_GRIPPERS: [&str; 8] = [
-    "franka_hand",
-    "robotiq_2f_85",
-    "robotiq_2f_140",
-    "barrett_bh282",
-    "schunk_sdh",
-    "pr2_gripper",
-    "baxter_electric_gripper",
-    "wsg_50",
-];
-
-#[test]
-fn every_shared_gripper_finds_a_valid_grasp_on_the_ycb_pitcher() {
-    let Some(object) = ycb_pitcher() else {
-        eprintln!("skipped: ../shared/data not found");
-        return;
-    };
-    let mut failures = Vec::new();
-    for name in SHARED_GRIPPERS {
-        let gripper = real_gripper(name).expect("the gripper loads");
-        let evaluator =
-            BuiltinEvaluator::new(gripper.clone(), object.clone(), BuiltinOptions::default()).unwrap();
-        // The default depths (gripper frame at the surface point), then depths from the
-        // gripper's reach along its approach axis (fingertips at the surface point).
-        let found = [false, true].into_iter().any(|reach_depths| {
-            let mut options = demonstration_options(&gripper, reach_depths);
-            options.count = 1;
-            options.max_surface_points = Some(40);
-            let mut rng = ChaCha8Rng::seed_from_u64(11);
-            demonstrate(&evaluator, &object, &options, &mut rng).is_ok_and(|demos| demos[0].quality > 0.0)
-        });
-        if !found {
-            failures.push(name);
-        }
-    }
-    assert!(failures.is_empty(), "no valid grasp on the pitcher: {failures:?}");
 }

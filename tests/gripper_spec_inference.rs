@@ -4,11 +4,15 @@
 //! messages naming the spec file, the line, the finger and the joint.
 
 mod mesh_support;
+#[path = "common/real_grippers.rs"]
+#[allow(dead_code)] // each user takes the part it needs
+mod real_grippers;
+use real_grippers::REAL_GRIPPERS;
 
 use std::path::{Path, PathBuf};
 
 use graspmc::gripper::{GraspSpec, Gripper, GripperError, GripperModel, UrdfOptions};
-use mesh_support::{GRIPPERS, ScratchDir, required_shared_data};
+use mesh_support::{ScratchDir, required_shared_data};
 use nalgebra::Vector3;
 
 fn urdf_path(name: &str) -> PathBuf {
@@ -48,7 +52,7 @@ fn matching_fingers(name: &str, a: &Gripper, b: &Gripper) -> Vec<usize> {
 
 #[test]
 fn every_shared_gripper_loads_without_a_spec() {
-    for name in GRIPPERS {
+    for name in REAL_GRIPPERS {
         let gripper = load(name, None).unwrap_or_else(|error| panic!("{name}: {error}"));
         assert_eq!(
             gripper.fingers().len(),
@@ -63,7 +67,7 @@ fn every_shared_gripper_loads_without_a_spec() {
 /// spec puts it: the same fingers, closing the same way, by the same amounts.
 #[test]
 fn inferred_specs_close_each_finger_as_the_hand_checked_ones() {
-    for name in GRIPPERS {
+    for name in REAL_GRIPPERS {
         let checked = hand_checked(name);
         let inferred = load(name, None).unwrap();
         let matching = matching_fingers(name, &checked, &inferred);
@@ -93,7 +97,7 @@ fn inferred_specs_close_each_finger_as_the_hand_checked_ones() {
 /// fingertips).
 #[test]
 fn inferred_approach_axes_match_the_hand_checked_ones() {
-    for name in GRIPPERS {
+    for name in REAL_GRIPPERS {
         let checked = hand_checked(name);
         let inferred = load(name, None).unwrap();
         let model = checked.model();
@@ -170,7 +174,7 @@ fn depth(model: &GripperModel, link: usize) -> usize {
 /// The inferred spec written as TOML reads back to the same spec, and loads the same gripper.
 #[test]
 fn inferred_specs_round_trip_through_toml() {
-    for name in GRIPPERS {
+    for name in REAL_GRIPPERS {
         let inferred = load(name, None).unwrap();
         let text = inferred.spec().to_toml_string();
         let read = GraspSpec::from_toml_str(&text, "written.toml").unwrap();

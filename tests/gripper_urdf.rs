@@ -2,10 +2,14 @@
 //! hand, grasp specs, and clear errors for broken descriptions.
 
 mod mesh_support;
+#[path = "common/real_grippers.rs"]
+#[allow(dead_code)] // each user takes the part it needs
+mod real_grippers;
+use real_grippers::REAL_GRIPPERS;
 
 use std::path::{Path, PathBuf};
 
-use mesh_support::{GRIPPERS, ScratchDir, shared_data};
+use mesh_support::{ScratchDir, shared_data};
 
 use graspmc::gripper::{
     CollisionGeometry, GraspSpec, Gripper, GripperErrorKind, GripperModel, JointKind, UrdfOptions,
@@ -26,7 +30,7 @@ fn spec(name: &str) -> GraspSpec {
 #[test]
 fn every_shared_gripper_loads() {
     let Some(data) = shared_data() else { return };
-    for name in GRIPPERS {
+    for name in REAL_GRIPPERS {
         let model = GripperModel::from_urdf_file(&urdf_path(&data, name), &UrdfOptions::default())
             .unwrap_or_else(|error| panic!("{name}: {error}"));
         let shapes: usize = model.links().iter().map(|link| link.collisions.len()).sum();
@@ -104,7 +108,7 @@ fn robotiq_millimetre_meshes_are_scaled_to_metres() {
 #[test]
 fn the_shipped_specs_fit_their_grippers() {
     let Some(data) = shared_data() else { return };
-    for name in GRIPPERS {
+    for name in REAL_GRIPPERS {
         let gripper =
             Gripper::from_urdf_file(&urdf_path(&data, name), Some(spec(name)), &UrdfOptions::default())
                 .unwrap_or_else(|error| panic!("{name}: {error}"));

@@ -298,6 +298,10 @@ impl GraspEvaluator for BuiltinEvaluator {
         Some(*self.gripper.approach_axis())
     }
 
+    fn approach_reach(&self) -> Option<crate::gripper::ApproachReach> {
+        Some(self.gripper.approach_reach())
+    }
+
     fn evaluate(&self, grasp: &Pose) -> Result<GraspEvaluation, EvaluateError> {
         if !grasp
             .position()

@@ -5,7 +5,9 @@
 //! A surface point `s` has the inward normal `n`. The approach direction `d` runs over `n` and
 //! rings of directions tilted from it; the gripper is turned so that its approach axis points
 //! along `d`, rolled about `d` by each roll angle, and placed with its frame at `s + depth · d`
-//! for each depth (negative: the frame stays outside the surface). The best valid candidate of
+//! for each depth (negative: the frame stays outside the surface). The depths run by default
+//! over the gripper's own range ([`gripper_depth_range`]): from its fingertips a little short
+//! of the point to its palm at the point, wherever its frame sits. The best valid candidate of
 //! a point is a demonstration when it is at least `min_separation` from the others.
 //!
 //! The surface points come from a seeded, area-uniform draw thinned coarse to fine: first
@@ -25,6 +27,7 @@ use nalgebra::{Unit, UnitQuaternion, Vector3};
 use rand::RngExt;
 
 use super::{EvaluateError, EvaluationCounts, EvaluationTally, GraspEvaluator, GraspStatus};
+use crate::gripper::ApproachReach;
 use crate::object::GraspObject;
 use crate::pose::Pose;
 
@@ -57,9 +60,12 @@ pub struct DemonstrationOptions {
     /// Roll angles about the approach direction, spread over a full turn.
     pub rolls: usize,
     /// The range of positions of the gripper frame along the approach direction relative to
-    /// the surface point (metres; negative = outside the surface).
-    pub depth_range: (f64, f64),
-    /// Positions tried in `depth_range`, ends included (1 = its start only).
+    /// the surface point (metres; negative = outside the surface), or `None` (the default):
+    /// the gripper's own ([`gripper_depth_range`] of the evaluator's
+    /// [`GraspEvaluator::approach_reach`]), else [`FALLBACK_DEPTH_RANGE`] for an evaluator that
+    /// knows no gripper (or a gripper whose fingers have no geometry).
+    pub depth_range: Option<(f64, f64)>,
+    /// Positions tried in the depth range, ends included (1 = its start only).
     pub depth_steps: usize,
     /// Smallest distance between the positions of two demonstrations (metres).
     pub min_separation: f64,
@@ -75,8 +81,8 @@ pub struct DemonstrationOptions {
 
 impl Default for DemonstrationOptions {
     /// Five demonstrations 2 cm apart; approach along the gripper's approach axis, tilts of 0,
-    /// 20° and 40° (6 directions a ring), 8 rolls, depths −2 to +1 cm in 4 steps; surface points
-    /// down to 5 mm apart, searched until the surface is exhausted.
+    /// 20° and 40° (6 directions a ring), 8 rolls, the gripper's depth range in 5 steps; surface
+    /// points down to 5 mm apart, searched until the surface is exhausted.
     fn default() -> Self {
         Self {
             count: 5,
@@ -85,8 +91,8 @@ impl Default for DemonstrationOptions {
             tilt_rings: 2,
             ring_directions: 6,
             rolls: 8,
-            depth_range: (-0.02, 0.01),
-            depth_steps: 4,
+            depth_range: None,
+            depth_steps: 5,
             min_separation: 0.02,
             surface_spacing: 0.005,
             max_surface_points: None,
@@ -237,7 +243,7 @@ const DRAWS_PER_SPACING_SQUARED: f64 = 8.0;
 impl DemonstrationOptions {
     /// Why these options cannot be searched, naming the first field out of its domain.
     fn check(&self) -> Result<(), String> {
-        let (near, far) = self.depth_range;
+        let (near, far) = self.depth_range.unwrap_or(FALLBACK_DEPTH_RANGE);
         let finite = [
             ("depth_range (min_depth)", near),
             ("depth_range (max_depth)", far),
@@ -293,9 +299,15 @@ impl DemonstrationOptions {
         Ok(())
     }
 
-    /// The depths of the grid, nearest first.
-    fn depths(&self) -> Vec<f64> {
-        let (near, far) = self.depth_range;
+    /// The depths of the grid for `evaluator`, nearest first.
+    fn depths(&self, evaluator: &dyn GraspEvaluator) -> Vec<f64> {
+        let (near, far) = self.depth_range.unwrap_or_else(|| {
+            evaluator
+                .approach_reach()
+                .map(|reach| gripper_depth_range(&reach))
+                .filter(|(near, far)| near.is_finite() && far.is_finite())
+                .unwrap_or(FALLBACK_DEPTH_RANGE)
+        });
         (0..self.depth_steps)
             .map(|k| {
                 if self.depth_steps == 1 {
@@ -307,6 +319,24 @@ impl DemonstrationOptions {
             .collect()
     }
 }
+
+/// The depth range of the default search for an evaluator that knows no gripper: the gripper
+/// frame from 2 cm outside the surface point to 1 cm inside it.
+pub const FALLBACK_DEPTH_RANGE: (f64, f64) = (-0.02, 0.01);
+
+/// The depth range of the default search for a gripper that reaches `reach` along its
+/// approach axis: from its fingertips a quarter of the fingers' length short of the surface
+/// point (a rim or a handle beside the point is grasped at the tips) to its palm's face at the
+/// point (the object between the whole fingers). The fingers' length is the distance from the
+/// palm's face to the fingertips, at least 1 cm.
+pub fn gripper_depth_range(reach: &ApproachReach) -> (f64, f64) {
+    let length = (reach.fingertips - reach.palm).max(MIN_FINGER_LENGTH);
+    (-reach.fingertips - length / 4.0, -reach.fingertips + length)
+}
+
+/// The shortest finger length [`gripper_depth_range`] spans (metres): a gripper whose palm
+/// reaches as far as its fingertips still has its frame moved into the surface.
+const MIN_FINGER_LENGTH: f64 = 0.01;
 
 /// A point of the object's surface with the inward unit normal there.
 #[derive(Clone, Copy, Debug)]
@@ -484,7 +514,7 @@ pub fn demonstrate_with_progress(
 ) -> Result<DemonstrationOutcome, DemonstrationError> {
     let started = Instant::now();
     options.check().map_err(DemonstrationError::InvalidOptions)?;
-    let depths = options.depths();
+    let depths = options.depths(evaluator);
     let (points, spacing) = surface_points(object, options, rng);
     let mut stats = DemonstrationStats {
         surface_points: points.len(),

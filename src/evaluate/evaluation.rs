@@ -4,6 +4,7 @@ use std::fmt;
 
 use nalgebra::{Unit, Vector3};
 
+use crate::gripper::ApproachReach;
 use crate::pose::Pose;
 use crate::quality::{Contact, GwsError};
 
@@ -114,6 +115,12 @@ pub trait GraspEvaluator: Send + Sync {
     /// the evaluator knows its gripper; the demonstration search aligns it with its approach
     /// directions.
     fn approach_axis(&self) -> Option<Unit<Vector3<f64>>> {
+        None
+    }
+
+    /// How far the evaluator's open gripper reaches along its approach axis, when it knows its
+    /// gripper; the demonstration search derives its depths from it.
+    fn approach_reach(&self) -> Option<ApproachReach> {
         None
     }
 }

@@ -16,6 +16,7 @@ pub use counts::EvaluationCounts;
 pub(crate) use counts::EvaluationTally;
 pub use demonstration::{
     Demonstration, DemonstrationError, DemonstrationOptions, DemonstrationOutcome, DemonstrationProgress,
-    DemonstrationStats, MAX_SURFACE_POINTS, demonstrate, demonstrate_with_progress,
+    DemonstrationStats, FALLBACK_DEPTH_RANGE, MAX_SURFACE_POINTS, demonstrate, demonstrate_with_progress,
+    gripper_depth_range,
 };
 pub use evaluation::{EvaluateError, GraspEvaluation, GraspEvaluator, GraspStatus};

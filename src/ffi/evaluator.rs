@@ -511,9 +511,11 @@ pub struct gmc_demonstration_options {
     /// Roll angles about the approach direction.
     pub rolls: u32,
     /// Nearest position of the gripper frame along the approach, from the surface point
-    /// (metres; negative = outside).
+    /// (metres; negative = outside); NaN here and in `max_depth` (the default): the range of
+    /// the built-in evaluator's gripper, from its fingertips short of the surface point to its
+    /// palm at it (2 cm outside to 1 cm inside for callback evaluators).
     pub min_depth: f64,
-    /// Farthest position.
+    /// Farthest position; NaN with `min_depth`.
     pub max_depth: f64,
     /// Positions tried between them, ends included.
     pub depth_steps: u32,
@@ -542,8 +544,8 @@ impl Default for gmc_demonstration_options {
             tilt_rings: rust.tilt_rings as u32,
             ring_directions: rust.ring_directions as u32,
             rolls: rust.rolls as u32,
-            min_depth: rust.depth_range.0,
-            max_depth: rust.depth_range.1,
+            min_depth: rust.depth_range.map_or(f64::NAN, |range| range.0),
+            max_depth: rust.depth_range.map_or(f64::NAN, |range| range.1),
             depth_steps: rust.depth_steps as u32,
             min_separation: rust.min_separation,
             max_surface_points: rust.max_surface_points.unwrap_or(0),
@@ -637,9 +639,9 @@ pub type gmc_demonstration_progress_fn =
     Option<unsafe extern "C" fn(user_data: *mut c_void, progress: *const gmc_demonstration_progress) -> i32>;
 
 /// Fills `options` with the defaults of `gmc_demonstrate`: 5 demonstrations 2 cm apart, seed
-/// 0, the gripper's approach axis (all zero), tilts up to 40° in 2 rings of 6, 8 rolls, depths
-/// −2 to +1 cm in 4 steps, surface points down to 5 mm apart, searched until the surface is
-/// exhausted.
+/// 0, the gripper's approach axis (all zero), tilts up to 40° in 2 rings of 6, 8 rolls, the
+/// gripper's depth range (NaN) in 5 steps, surface points down to 5 mm apart, searched until
+/// the surface is exhausted.
 ///
 /// # Safety
 /// `options` is NULL or valid for writing one `gmc_demonstration_options`.
@@ -847,6 +849,16 @@ fn demonstration_options(raw: &gmc_demonstration_options) -> Result<(Demonstrati
                 })?,
         )
     };
+    let depth_range = match (raw.min_depth.is_nan(), raw.max_depth.is_nan()) {
+        (true, true) => None,
+        (false, false) => Some((raw.min_depth, raw.max_depth)),
+        _ => {
+            return Err(FfiError::invalid_argument(
+                "options.min_depth, options.max_depth",
+                "must be both NaN (the gripper's depth range) or both numbers",
+            ));
+        }
+    };
     let options = DemonstrationOptions {
         count: raw.count,
         approach_axis,
@@ -854,7 +866,7 @@ fn demonstration_options(raw: &gmc_demonstration_options) -> Result<(Demonstrati
         tilt_rings: raw.tilt_rings as usize,
         ring_directions: raw.ring_directions as usize,
         rolls: raw.rolls as usize,
-        depth_range: (raw.min_depth, raw.max_depth),
+        depth_range,
         depth_steps: raw.depth_steps as usize,
         min_separation: raw.min_separation,
         surface_spacing: raw.surface_spacing,

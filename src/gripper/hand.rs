@@ -6,11 +6,14 @@ use std::sync::{Arc, OnceLock};
 
 use nalgebra::{Unit, Vector3};
 
+use parry3d_f64::shape::SharedShape;
+
 use super::collision::QueryShapes;
 use super::error::GripperError;
 use super::model::{GripperModel, JointKind};
 use super::spec::{GraspSpec, SpecPart};
 use super::urdf::UrdfOptions;
+use crate::geometry::{from_parry_pose, from_parry_vector, to_parry_vector};
 use crate::pose::Pose;
 
 /// One finger, resolved against the model.
@@ -28,6 +31,57 @@ pub struct Finger {
 
 /// How far into its closing a finger is probed for its direction (a fraction of the way).
 const CLOSING_PROBE: f64 = 0.02;
+
+/// How far the open gripper's collision geometry reaches along its approach axis, measured
+/// from the gripper frame (metres, positive ahead of the frame).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ApproachReach {
+    /// The farthest point of the open fingers' geometry: their tips.
+    pub fingertips: f64,
+    /// The farthest point of the palm's geometry (the links no finger moves), its face towards
+    /// the fingers; the nearest point of the fingers' geometry when the palm has none.
+    pub palm: f64,
+}
+
+/// The least and the greatest coordinate along `axis` of `shape` placed at `pose`: exact for
+/// meshes, convex polyhedra, primitives and compounds of them, the bounding box's otherwise.
+fn extent_along(shape: &SharedShape, pose: &Pose, axis: &Vector3<f64>) -> (f64, f64) {
+    let along = |point: &Vector3<f64>| pose.transform_point(point).dot(axis);
+    let span = |points: &mut dyn Iterator<Item = f64>| {
+        points.fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), x| {
+            (low.min(x), high.max(x))
+        })
+    };
+    if let Some(mesh) = shape.as_trimesh() {
+        return span(&mut mesh.vertices().iter().map(|v| along(&from_parry_vector(*v))));
+    }
+    if let Some(compound) = shape.as_compound() {
+        return compound
+            .shapes()
+            .iter()
+            .map(|(part_pose, part)| extent_along(part, &pose.compose(&from_parry_pose(part_pose)), axis))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), (a, b)| {
+                (low.min(a), high.max(b))
+            });
+    }
+    let local = to_parry_vector(&(pose.orientation().inverse() * axis));
+    if let Some(support) = shape.as_support_map() {
+        let ahead = along(&from_parry_vector(support.local_support_point(local)));
+        let behind = along(&from_parry_vector(support.local_support_point(-local)));
+        return (behind, ahead);
+    }
+    let bounds = shape.compute_local_aabb();
+    span(&mut (0..8).map(|corner| {
+        let pick = |bit: usize, k: usize| {
+            if corner & bit == 0 {
+                bounds.mins[k]
+            } else {
+                bounds.maxs[k]
+            }
+        };
+        along(&Vector3::new(pick(1, 0), pick(2, 1), pick(4, 2)))
+    }))
+}
 
 /// Fails when a link is moved by two fingers, naming them and the mimic joint that couples
 /// them.
@@ -362,6 +416,42 @@ impl Gripper {
     /// Links with collision shapes that no finger moves.
     pub fn palm_links(&self) -> &[usize] {
         &self.palm_links
+    }
+
+    /// How far the open gripper reaches along its approach axis from the gripper frame: its
+    /// fingertips and its palm's face.
+    pub fn approach_reach(&self) -> ApproachReach {
+        let axis = self.approach_axis.into_inner();
+        let open = self.link_poses_in_frame(&self.joint_values(&vec![0.0; self.fingers.len()]));
+        let extent = |links: &mut dyn Iterator<Item = usize>| {
+            links
+                .flat_map(|link| {
+                    let pose = open[link];
+                    self.model.links()[link]
+                        .collisions
+                        .iter()
+                        .map(move |collision| (pose.compose(&collision.origin), &collision.shape))
+                })
+                .map(|(pose, shape)| extent_along(shape, &pose, &axis))
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), (a, b)| {
+                    (low.min(a), high.max(b))
+                })
+        };
+        let fingers = extent(
+            &mut self
+                .fingers
+                .iter()
+                .flat_map(|finger| finger.links.iter().copied()),
+        );
+        let palm = extent(&mut self.palm_links.iter().copied());
+        ApproachReach {
+            fingertips: fingers.1,
+            palm: if self.palm_links.is_empty() {
+                fingers.0
+            } else {
+                palm.1
+            },
+        }
     }
 
     /// The collision shapes as the evaluator queries them: the link meshes themselves when

@@ -11,7 +11,7 @@ mod urdf;
 
 pub use collision::{HULL_SAMPLE_SPACING, HULL_TOLERANCE, QueryShape, QueryShapes, ShapeRepresentation};
 pub use error::{GripperError, GripperErrorKind};
-pub use hand::{Finger, Gripper};
+pub use hand::{ApproachReach, Finger, Gripper};
 pub use model::{CollisionGeometry, CollisionShape, GripperModel, Joint, JointKind, Link, Mimic};
 pub use spec::{ClosingJoint, FingerSpec, FrameOrigin, GraspSpec};
 pub use urdf::UrdfOptions;

@@ -1,24 +1,27 @@
-//! The real grippers of ../shared/data with the specs inferred from their URDFs, the YCB pitcher, and grasp poses drawn around demonstrations as the learner draws its
-//! proposals. Shared by `benches/evaluate.rs`, `examples/fast_vs_exact.rs` and
-//! `tests/evaluate_fast_geometry.rs`.
+//! The real grippers of ../shared/data (the one list of them) with the specs inferred from
+//! their URDFs, the YCB pitcher, and grasp poses drawn around demonstrations as the learner
+//! draws its proposals. Shared by the tests, benchmarks and examples that use real grippers.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use graspmc::evaluate::{Demonstration, DemonstrationOptions};
+use graspmc::evaluate::Demonstration;
 use graspmc::gripper::{Gripper, UrdfOptions};
 use graspmc::object::{GraspObject, ObjectOptions};
 use graspmc::pose::{ChartVector, Pose};
 use rand::RngExt;
 
-/// The real grippers measured: name (folder, URDF and spec file stem) and whether its fingers
-/// are long (a hand rather than a parallel jaw).
-pub const REAL_GRIPPERS: [(&str, bool); 5] = [
-    ("franka_hand", false),
-    ("robotiq_2f_85", true),
-    ("robotiq_2f_140", true),
-    ("barrett_bh282", true),
-    ("schunk_sdh", true),
+/// Every gripper of ../shared/data (`grippers/<name>/<name>.urdf`): the one list of the
+/// tests, benchmarks and examples.
+pub const REAL_GRIPPERS: [&str; 8] = [
+    "franka_hand",
+    "robotiq_2f_85",
+    "robotiq_2f_140",
+    "barrett_bh282",
+    "schunk_sdh",
+    "pr2_gripper",
+    "baxter_electric_gripper",
+    "wsg_50",
 ];
 
 /// ../shared/data, if it is there.
@@ -40,43 +43,6 @@ pub fn ycb_pitcher() -> Option<Arc<GraspObject>> {
     Some(Arc::new(
         GraspObject::load(&path, &ObjectOptions::default()).expect("the pitcher loads"),
     ))
-}
-
-/// How far the open gripper reaches along its approach axis from its frame (metres): the
-/// largest coordinate along the axis of any corner of its shapes' bounding boxes.
-pub fn approach_reach(gripper: &Gripper) -> f64 {
-    let axis = gripper.approach_axis().into_inner();
-    let open = gripper.link_poses_in_frame(&gripper.joint_values(&vec![0.0; gripper.fingers().len()]));
-    let shapes = gripper.query_shapes(false);
-    shapes
-        .shapes()
-        .iter()
-        .map(|shape| {
-            let pose = graspmc::geometry::to_parry_pose(&open[shape.link].compose(&shape.origin));
-            let bounds = shape.shape.compute_aabb(&pose);
-            let [low, high] = [bounds.mins, bounds.maxs].map(graspmc::geometry::from_parry_vector);
-            (0..8)
-                .map(|corner| {
-                    let pick = |bit: usize, k: usize| if corner & bit == 0 { low[k] } else { high[k] };
-                    nalgebra::Vector3::new(pick(1, 0), pick(2, 1), pick(4, 2)).dot(&axis)
-                })
-                .fold(f64::NEG_INFINITY, f64::max)
-        })
-        .fold(f64::NEG_INFINITY, f64::max)
-}
-
-/// The demonstration search for `gripper` (along its approach axis, the default): for long fingers with
-/// the gripper frame held back by the fingers' reach (the finger tips from 1 cm short of the
-/// surface point to 7 cm past it, in 9 steps; the default −2 to +1 cm suits a parallel jaw
-/// whose frame is between its fingertips, and puts a hand's palm into the object).
-pub fn demonstration_options(gripper: &Gripper, long_fingers: bool) -> DemonstrationOptions {
-    let mut options = DemonstrationOptions::default();
-    if long_fingers {
-        let reach = approach_reach(gripper);
-        options.depth_range = (-reach - 0.01, -reach + 0.07);
-        options.depth_steps = 9;
-    }
-    options
 }
 
 /// `count` poses around the demonstrations in turn, each moved by up to 1 cm and 0.15 rad

@@ -51,18 +51,6 @@ impl Drop for ScratchDir {
     }
 }
 
-/// The eight real grippers of `../shared/data` (`grippers/<name>/<name>.urdf`).
-pub const GRIPPERS: [&str; 8] = [
-    "barrett_bh282",
-    "baxter_electric_gripper",
-    "franka_hand",
-    "pr2_gripper",
-    "robotiq_2f_140",
-    "robotiq_2f_85",
-    "schunk_sdh",
-    "wsg_50",
-];
-
 /// `../shared/data` beside the crate; fails the test, saying where it looked, when it is
 /// absent (it is always there in CI).
 pub fn required_shared_data() -> PathBuf {

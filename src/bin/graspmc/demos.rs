@@ -9,7 +9,7 @@ use crate::error::CliResult;
 use crate::method::make_demonstrations;
 use crate::output::write_text;
 use crate::pose_csv::{POSE_COLUMNS, pose_fields};
-use crate::scene::{GripperArgs, ObjectArgs, evaluator};
+use crate::scene::{EvaluatorArgs, GripperArgs, ObjectArgs, evaluator};
 use crate::seeds::derive_seed;
 
 /// Make demonstrations: from surface points spread over the object, the best valid grasp over a
@@ -19,6 +19,8 @@ use crate::seeds::derive_seed;
 pub struct DemosArgs {
     #[command(flatten)]
     gripper: GripperArgs,
+    #[command(flatten)]
+    evaluator: EvaluatorArgs,
     #[command(flatten)]
     object: ObjectArgs,
     /// How many demonstrations
@@ -42,7 +44,7 @@ pub fn demonstration_seed(seed: u64) -> u64 {
 pub fn run(args: &DemosArgs) -> CliResult<()> {
     let gripper = args.gripper.load()?;
     let object = args.object.load()?;
-    let evaluator = evaluator(&gripper, &object)?;
+    let evaluator = evaluator(&gripper, &object, &args.evaluator)?;
     let bar = crate::progress::bar(0, "demonstrating");
     let demonstrations = make_demonstrations(
         evaluator.as_ref(),

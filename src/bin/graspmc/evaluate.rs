@@ -11,7 +11,7 @@ use crate::method::status_name;
 use crate::output::write_text;
 use crate::parallel::{map_jobs, thread_count};
 use crate::pose_csv::{POSE_COLUMNS, pose_fields, read_poses};
-use crate::scene::{GripperArgs, ObjectArgs, evaluator};
+use crate::scene::{EvaluatorArgs, GripperArgs, ObjectArgs, evaluator};
 
 /// Evaluate grasps: close the gripper at each pose of a pose CSV and compute the grasp
 /// wrench space quality ε
@@ -22,6 +22,8 @@ pub struct EvaluateArgs {
     poses: PathBuf,
     #[command(flatten)]
     gripper: GripperArgs,
+    #[command(flatten)]
+    evaluator: EvaluatorArgs,
     #[command(flatten)]
     object: ObjectArgs,
     /// The CSV to write (columns x..qz, status, quality, contacts)
@@ -37,7 +39,7 @@ pub fn run(args: &EvaluateArgs) -> CliResult<()> {
     let poses = read_poses(&args.poses)?;
     let gripper = args.gripper.load()?;
     let object = args.object.load()?;
-    let evaluator = evaluator(&gripper, &object)?;
+    let evaluator = evaluator(&gripper, &object, &args.evaluator)?;
     let bar = crate::progress::bar(poses.len() as u64, "evaluating");
     let evaluations = map_jobs(
         &poses,

@@ -30,7 +30,9 @@ use crate::error::{CliError, CliResult};
 use crate::learn::learner_error;
 use crate::method::{BiasArg, MethodArg, learner_options, make_demonstrations};
 use crate::parallel::{map_jobs, thread_count};
-use crate::scene::{GripperArgs, LoadedGripper, LoadedObject, ObjectArgs, bundled_object, evaluator};
+use crate::scene::{
+    EvaluatorArgs, GripperArgs, LoadedGripper, LoadedObject, ObjectArgs, bundled_object, evaluator,
+};
 use crate::seeds::derive_seed;
 
 /// The paper's sweep of `c`: 0.005 to 0.1 in steps of 0.005, then 0.11 to 0.2 in steps of 0.01.
@@ -46,6 +48,8 @@ pub fn paper_c_values() -> Vec<f64> {
 pub struct ExperimentArgs {
     #[command(flatten)]
     gripper: GripperArgs,
+    #[command(flatten)]
+    evaluator: EvaluatorArgs,
     /// Bundled objects to study [default: all of them, unless --mesh is given]
     #[arg(long, value_delimiter = ',', value_parser = OBJECT_NAMES)]
     objects: Option<Vec<String>>,
@@ -308,7 +312,7 @@ fn study(
         |&studied_object| {
             let job_started = Instant::now();
             let (object, name, key) = studied_object.load(args)?;
-            let evaluator = evaluator(gripper, &object)?;
+            let evaluator = evaluator(gripper, &object, &args.evaluator)?;
             let demonstrations = make_demonstrations(
                 evaluator.as_ref(),
                 &object.object,

@@ -17,7 +17,7 @@ use crate::error::{CliError, CliResult};
 use crate::method::{BiasArg, MethodArg, learner_options, make_demonstrations};
 use crate::output::write_text;
 use crate::pose_csv::{POSE_COLUMNS, pose_fields, read_poses};
-use crate::scene::{GripperArgs, ObjectArgs, evaluator};
+use crate::scene::{EvaluatorArgs, GripperArgs, ObjectArgs, evaluator};
 use crate::seeds::derive_seed;
 
 /// Learn grasps of an object from demonstrations (Kameleon with darting, or the random walk)
@@ -25,6 +25,8 @@ use crate::seeds::derive_seed;
 pub struct LearnArgs {
     #[command(flatten)]
     gripper: GripperArgs,
+    #[command(flatten)]
+    evaluator: EvaluatorArgs,
     #[command(flatten)]
     object: ObjectArgs,
     /// Demonstrations as a pose CSV [default: made automatically, as `graspmc demos` does]
@@ -80,7 +82,7 @@ pub fn learner_error(error: LearnerError, context: &str) -> CliError {
 pub fn run(args: &LearnArgs) -> CliResult<()> {
     let gripper = args.gripper.load()?;
     let object = args.object.load()?;
-    let evaluator = evaluator(&gripper, &object)?;
+    let evaluator = evaluator(&gripper, &object, &args.evaluator)?;
     let demonstrations: Vec<Pose> = match &args.demos {
         Some(path) => read_poses(path)?,
         None => {

@@ -40,6 +40,15 @@ pub struct ObjectArgs {
     pub unit_scale: f64,
 }
 
+/// How the built-in evaluator queries the gripper.
+#[derive(Args, Clone, Debug)]
+pub struct EvaluatorArgs {
+    /// Query the gripper's link meshes themselves rather than their convex hulls or convex
+    /// decompositions (slower; the reference the fast shapes are checked against)
+    #[arg(long)]
+    pub exact_link_meshes: bool,
+}
+
 /// A gripper with the text that names it in outputs.
 pub struct LoadedGripper {
     /// The gripper.
@@ -132,12 +141,19 @@ pub fn bundled_object(name: &str) -> CliResult<LoadedObject> {
     })
 }
 
-/// The built-in evaluator (default options) of `gripper` on `object`.
-pub fn evaluator(gripper: &LoadedGripper, object: &LoadedObject) -> CliResult<Arc<BuiltinEvaluator>> {
+/// The built-in evaluator of `gripper` on `object`: default options but for `args`.
+pub fn evaluator(
+    gripper: &LoadedGripper,
+    object: &LoadedObject,
+    args: &EvaluatorArgs,
+) -> CliResult<Arc<BuiltinEvaluator>> {
     BuiltinEvaluator::new(
         Arc::clone(&gripper.gripper),
         Arc::clone(&object.object),
-        BuiltinOptions::default(),
+        BuiltinOptions {
+            exact_link_meshes: args.exact_link_meshes,
+            ..BuiltinOptions::default()
+        },
     )
     .map(Arc::new)
     .map_err(|e| CliError::failure(e.to_string()))
