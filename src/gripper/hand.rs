@@ -5,7 +5,6 @@ use std::path::Path;
 use std::sync::{Arc, OnceLock};
 
 use nalgebra::{Unit, Vector3};
-
 use parry3d_f64::shape::SharedShape;
 
 use super::collision::QueryShapes;
@@ -43,35 +42,40 @@ pub struct ApproachReach {
     pub palm: f64,
 }
 
+/// The smallest interval that holds each of `spans`; (∞, −∞) when there are none.
+fn span_of(spans: impl Iterator<Item = (f64, f64)>) -> (f64, f64) {
+    spans.fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), (a, b)| {
+        (low.min(a), high.max(b))
+    })
+}
+
 /// The least and the greatest coordinate along `axis` of `shape` placed at `pose`: exact for
 /// meshes, convex polyhedra, primitives and compounds of them, the bounding box's otherwise.
 fn extent_along(shape: &SharedShape, pose: &Pose, axis: &Vector3<f64>) -> (f64, f64) {
-    let along = |point: &Vector3<f64>| pose.transform_point(point).dot(axis);
-    let span = |points: &mut dyn Iterator<Item = f64>| {
-        points.fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), x| {
-            (low.min(x), high.max(x))
-        })
+    let along = |point: Vector3<f64>| {
+        let x = pose.transform_point(&point).dot(axis);
+        (x, x)
     };
     if let Some(mesh) = shape.as_trimesh() {
-        return span(&mut mesh.vertices().iter().map(|v| along(&from_parry_vector(*v))));
+        return span_of(mesh.vertices().iter().map(|v| along(from_parry_vector(*v))));
     }
     if let Some(compound) = shape.as_compound() {
-        return compound
-            .shapes()
-            .iter()
-            .map(|(part_pose, part)| extent_along(part, &pose.compose(&from_parry_pose(part_pose)), axis))
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), (a, b)| {
-                (low.min(a), high.max(b))
-            });
+        return span_of(
+            compound.shapes().iter().map(|(part_pose, part)| {
+                extent_along(part, &pose.compose(&from_parry_pose(part_pose)), axis)
+            }),
+        );
     }
-    let local = to_parry_vector(&(pose.orientation().inverse() * axis));
     if let Some(support) = shape.as_support_map() {
-        let ahead = along(&from_parry_vector(support.local_support_point(local)));
-        let behind = along(&from_parry_vector(support.local_support_point(-local)));
-        return (behind, ahead);
+        let local = to_parry_vector(&(pose.orientation().inverse() * axis));
+        return span_of(
+            [local, -local]
+                .into_iter()
+                .map(|direction| along(from_parry_vector(support.local_support_point(direction)))),
+        );
     }
     let bounds = shape.compute_local_aabb();
-    span(&mut (0..8).map(|corner| {
+    span_of((0..8).map(|corner| {
         let pick = |bit: usize, k: usize| {
             if corner & bit == 0 {
                 bounds.mins[k]
@@ -79,7 +83,7 @@ fn extent_along(shape: &SharedShape, pose: &Pose, axis: &Vector3<f64>) -> (f64, 
                 bounds.maxs[k]
             }
         };
-        along(&Vector3::new(pick(1, 0), pick(2, 1), pick(4, 2)))
+        along(Vector3::new(pick(1, 0), pick(2, 1), pick(4, 2)))
     }))
 }
 
@@ -423,33 +427,26 @@ impl Gripper {
     pub fn approach_reach(&self) -> ApproachReach {
         let axis = self.approach_axis.into_inner();
         let open = self.link_poses_in_frame(&self.joint_values(&vec![0.0; self.fingers.len()]));
-        let extent = |links: &mut dyn Iterator<Item = usize>| {
-            links
-                .flat_map(|link| {
-                    let pose = open[link];
-                    self.model.links()[link]
-                        .collisions
-                        .iter()
-                        .map(move |collision| (pose.compose(&collision.origin), &collision.shape))
+        let extent = |links: &[usize]| {
+            span_of(links.iter().flat_map(|&link| {
+                let pose = open[link];
+                self.model.links()[link].collisions.iter().map(move |collision| {
+                    extent_along(&collision.shape, &pose.compose(&collision.origin), &axis)
                 })
-                .map(|(pose, shape)| extent_along(shape, &pose, &axis))
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), (a, b)| {
-                    (low.min(a), high.max(b))
-                })
+            }))
         };
-        let fingers = extent(
-            &mut self
-                .fingers
-                .iter()
-                .flat_map(|finger| finger.links.iter().copied()),
-        );
-        let palm = extent(&mut self.palm_links.iter().copied());
+        let finger_links: Vec<usize> = self
+            .fingers
+            .iter()
+            .flat_map(|finger| finger.links.clone())
+            .collect();
+        let fingers = extent(&finger_links);
         ApproachReach {
             fingertips: fingers.1,
             palm: if self.palm_links.is_empty() {
                 fingers.0
             } else {
-                palm.1
+                extent(&self.palm_links).1
             },
         }
     }
