@@ -4,8 +4,9 @@
 use std::path::{Path, PathBuf};
 
 /// Folders and files whose text is checked, relative to the crate root.
-const CHECKED: [&str; 12] = [
+const CHECKED: [&str; 13] = [
     "src",
+    "cli",
     "tests",
     "benches",
     "examples",

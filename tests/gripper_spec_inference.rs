@@ -7,7 +7,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{GRIPPERS, required_shared_data};
+use common::{REAL_GRIPPERS, required_shared_data};
 use graspmc::gripper::{GraspSpec, Gripper, GripperError, GripperModel, UrdfOptions};
 use nalgebra::Vector3;
 use tempfile::TempDir;
@@ -49,7 +49,7 @@ fn matching_fingers(name: &str, a: &Gripper, b: &Gripper) -> Vec<usize> {
 
 #[test]
 fn every_shared_gripper_loads_without_a_spec() {
-    for name in GRIPPERS {
+    for name in REAL_GRIPPERS {
         let gripper = load(name, None).unwrap_or_else(|error| panic!("{name}: {error}"));
         assert_eq!(
             gripper.fingers().len(),
@@ -64,7 +64,7 @@ fn every_shared_gripper_loads_without_a_spec() {
 /// spec puts it: the same fingers, closing the same way, by the same amounts.
 #[test]
 fn inferred_specs_close_each_finger_as_the_hand_checked_ones() {
-    for name in GRIPPERS {
+    for name in REAL_GRIPPERS {
         let checked = hand_checked(name);
         let inferred = load(name, None).unwrap();
         let matching = matching_fingers(name, &checked, &inferred);
@@ -94,7 +94,7 @@ fn inferred_specs_close_each_finger_as_the_hand_checked_ones() {
 /// fingertips).
 #[test]
 fn inferred_approach_axes_match_the_hand_checked_ones() {
-    for name in GRIPPERS {
+    for name in REAL_GRIPPERS {
         let checked = hand_checked(name);
         let inferred = load(name, None).unwrap();
         let model = checked.model();
@@ -171,7 +171,7 @@ fn depth(model: &GripperModel, link: usize) -> usize {
 /// The inferred spec written as TOML reads back to the same spec, and loads the same gripper.
 #[test]
 fn inferred_specs_round_trip_through_toml() {
-    for name in GRIPPERS {
+    for name in REAL_GRIPPERS {
         let inferred = load(name, None).unwrap();
         let text = inferred.spec().to_toml_string();
         let read = GraspSpec::from_toml_str(&text, "written.toml").unwrap();

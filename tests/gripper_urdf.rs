@@ -5,7 +5,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{GRIPPERS, shared_data};
+use common::{REAL_GRIPPERS, shared_data};
 
 use graspmc::gripper::{
     CollisionGeometry, GraspSpec, Gripper, GripperErrorKind, GripperModel, JointKind, UrdfOptions,
@@ -26,7 +26,7 @@ fn spec(name: &str) -> GraspSpec {
 #[test]
 fn every_shared_gripper_loads() {
     let Some(data) = shared_data() else { return };
-    for name in GRIPPERS {
+    for name in REAL_GRIPPERS {
         let model = GripperModel::from_urdf_file(&urdf_path(&data, name), &UrdfOptions::default())
             .unwrap_or_else(|error| panic!("{name}: {error}"));
         let shapes: usize = model.links().iter().map(|link| link.collisions.len()).sum();
@@ -104,7 +104,7 @@ fn robotiq_millimetre_meshes_are_scaled_to_metres() {
 #[test]
 fn the_shipped_specs_fit_their_grippers() {
     let Some(data) = shared_data() else { return };
-    for name in GRIPPERS {
+    for name in REAL_GRIPPERS {
         let gripper =
             Gripper::from_urdf_file(&urdf_path(&data, name), Some(spec(name)), &UrdfOptions::default())
                 .unwrap_or_else(|error| panic!("{name}: {error}"));

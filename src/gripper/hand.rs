@@ -5,12 +5,14 @@ use std::path::Path;
 use std::sync::{Arc, OnceLock};
 
 use nalgebra::{Unit, Vector3};
+use parry3d_f64::shape::SharedShape;
 
 use super::collision::QueryShapes;
 use super::error::GripperError;
 use super::model::{GripperModel, JointKind};
 use super::spec::{GraspSpec, SpecPart};
 use super::urdf::UrdfOptions;
+use crate::geometry::{from_parry_pose, from_parry_vector, to_parry_vector};
 use crate::pose::Pose;
 
 /// One finger, resolved against the model.
@@ -28,6 +30,62 @@ pub struct Finger {
 
 /// How far into its closing a finger is probed for its direction (a fraction of the way).
 const CLOSING_PROBE: f64 = 0.02;
+
+/// How far the open gripper's collision geometry reaches along its approach axis, measured
+/// from the gripper frame (metres, positive ahead of the frame).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ApproachReach {
+    /// The farthest point of the open fingers' geometry: their tips.
+    pub fingertips: f64,
+    /// The farthest point of the palm's geometry (the links no finger moves), its face towards
+    /// the fingers; the nearest point of the fingers' geometry when the palm has none.
+    pub palm: f64,
+}
+
+/// The smallest interval that holds each of `spans`; (∞, −∞) when there are none.
+fn span_of(spans: impl Iterator<Item = (f64, f64)>) -> (f64, f64) {
+    spans.fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), (a, b)| {
+        (low.min(a), high.max(b))
+    })
+}
+
+/// The least and the greatest coordinate along `axis` of `shape` placed at `pose`: exact for
+/// meshes, convex polyhedra, primitives and compounds of them, the bounding box's otherwise.
+fn extent_along(shape: &SharedShape, pose: &Pose, axis: &Vector3<f64>) -> (f64, f64) {
+    let along = |point: Vector3<f64>| {
+        let x = pose.transform_point(&point).dot(axis);
+        (x, x)
+    };
+    if let Some(mesh) = shape.as_trimesh() {
+        return span_of(mesh.vertices().iter().map(|v| along(from_parry_vector(*v))));
+    }
+    if let Some(compound) = shape.as_compound() {
+        return span_of(
+            compound.shapes().iter().map(|(part_pose, part)| {
+                extent_along(part, &pose.compose(&from_parry_pose(part_pose)), axis)
+            }),
+        );
+    }
+    if let Some(support) = shape.as_support_map() {
+        let local = to_parry_vector(&(pose.orientation().inverse() * axis));
+        return span_of(
+            [local, -local]
+                .into_iter()
+                .map(|direction| along(from_parry_vector(support.local_support_point(direction)))),
+        );
+    }
+    let bounds = shape.compute_local_aabb();
+    span_of((0..8).map(|corner| {
+        let pick = |bit: usize, k: usize| {
+            if corner & bit == 0 {
+                bounds.mins[k]
+            } else {
+                bounds.maxs[k]
+            }
+        };
+        along(Vector3::new(pick(1, 0), pick(2, 1), pick(4, 2)))
+    }))
+}
 
 /// Fails when a link is moved by two fingers, naming them and the mimic joint that couples
 /// them.
@@ -362,6 +420,35 @@ impl Gripper {
     /// Links with collision shapes that no finger moves.
     pub fn palm_links(&self) -> &[usize] {
         &self.palm_links
+    }
+
+    /// How far the open gripper reaches along its approach axis from the gripper frame: its
+    /// fingertips and its palm's face.
+    pub fn approach_reach(&self) -> ApproachReach {
+        let axis = self.approach_axis.into_inner();
+        let open = self.link_poses_in_frame(&self.joint_values(&vec![0.0; self.fingers.len()]));
+        let extent = |links: &[usize]| {
+            span_of(links.iter().flat_map(|&link| {
+                let pose = open[link];
+                self.model.links()[link].collisions.iter().map(move |collision| {
+                    extent_along(&collision.shape, &pose.compose(&collision.origin), &axis)
+                })
+            }))
+        };
+        let finger_links: Vec<usize> = self
+            .fingers
+            .iter()
+            .flat_map(|finger| finger.links.clone())
+            .collect();
+        let fingers = extent(&finger_links);
+        ApproachReach {
+            fingertips: fingers.1,
+            palm: if self.palm_links.is_empty() {
+                fingers.0
+            } else {
+                extent(&self.palm_links).1
+            },
+        }
     }
 
     /// The collision shapes as the evaluator queries them: the link meshes themselves when

@@ -1,10 +1,11 @@
 //! Helpers shared by the integration tests (and, included by path, the benchmarks): the shared
-//! test data, seeded random vectors and poses, a cube object, and a tolerance check. The
-//! fixtures beside this file (`banana.rs`, `mixture.rs`, `real_grippers.rs`) are included by
-//! path where they are used, examples and benchmarks too.
+//! test data, the real grippers, seeded random vectors and poses, a cube object, and a
+//! tolerance check. The fixtures beside this file (`banana.rs`, `mixture.rs`,
+//! `real_grippers.rs`) are included by path where they are used, examples and benchmarks too.
 // Each test crate compiles this module on its own and uses only part of it (re-exports too).
 #![allow(dead_code, unused_imports)]
 
+pub mod real_grippers;
 mod shared_data;
 
 use std::path::PathBuf;
@@ -16,19 +17,8 @@ use graspmc::pose::Pose;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use rand::{Rng, RngExt};
 
+pub use real_grippers::REAL_GRIPPERS;
 pub use shared_data::shared_data;
-
-/// The eight real grippers of `../shared/data` (`grippers/<name>/<name>.urdf`).
-pub const GRIPPERS: [&str; 8] = [
-    "barrett_bh282",
-    "baxter_electric_gripper",
-    "franka_hand",
-    "pr2_gripper",
-    "robotiq_2f_140",
-    "robotiq_2f_85",
-    "schunk_sdh",
-    "wsg_50",
-];
 
 /// `../shared/data` beside the crate; fails the test, naming the path, where it is absent
 /// (inside CI or not).
