@@ -91,13 +91,18 @@ static void check_u32(const input_call *call, size_t offset, uint32_t value, gmc
   check_value(call, offset, &value, sizeof value, label, expected, needle);
 }
 
-/* The documented struct_size rule: below the first published layout is refused; a larger size
- * (a newer header) is accepted, the library reading only the fields it knows. The struct
- * starts at offset 0 of the input. */
-static void check_struct_size(const input_call *call) {
+/* The end of a struct's first published layout, whose last field was `member`. */
+#define FIRST_LAYOUT(type, member) (offsetof(type, member) + sizeof(((type *)0)->member))
+
+/* The documented struct_size rule: below the first published layout (`first_layout` bytes) is
+ * refused; that layout, and a larger size (a newer header), are accepted, the library reading
+ * only the fields it knows. The struct starts at offset 0 of the input. */
+static void check_struct_size(const input_call *call, size_t first_layout) {
   check_u32(call, 0, 0, GMC_STATUS_INVALID_ARGUMENT, "struct_size");
   check_u32(call, 0, 4, GMC_STATUS_INVALID_ARGUMENT, "struct_size");
   check_u32(call, 0, (uint32_t)(call->size / 2), GMC_STATUS_INVALID_ARGUMENT, "struct_size");
+  check_u32(call, 0, (uint32_t)(first_layout - 1), GMC_STATUS_INVALID_ARGUMENT, "struct_size");
+  check_u32(call, 0, (uint32_t)first_layout, GMC_STATUS_OK, "");
   check_u32(call, 0, (uint32_t)(call->size + NEWER_BYTES), GMC_STATUS_OK, "");
   check_u32(call, 0, UINT32_MAX, GMC_STATUS_OK, "");
 }
@@ -285,7 +290,7 @@ static void bad_gws_input(void) {
   check_unknown_enum(&call, offsetof(gmc_gws_params, method), 2, "method");
   check_u32(&call, offsetof(gmc_gws_params, cone_edges), 0, GMC_STATUS_INVALID_ARGUMENT, "cone_edges");
   check_u32(&call, offsetof(gmc_gws_params, cone_edges), UINT32_MAX, GMC_STATUS_INVALID_ARGUMENT, "wrenches");
-  check_struct_size(&call);
+  check_struct_size(&call, FIRST_LAYOUT(gmc_gws_params, torsional_friction));
   check_non_finite(&contacts, 0, 4 * 6, "contact");
   CHECK_NULL(gmc_gws_params_default(NULL), "params");
   CHECK_NULL(gmc_gws_evaluate(NULL, 4, &params, &result), "contacts");
@@ -343,7 +348,7 @@ static void bad_object_input(void) {
   CHECK_OK(gmc_object_options_default(&options));
   call.defaults = &options;
   CHECK_NON_FINITE_FIELD(&call, gmc_object_options, unit_scale, "unit scale");
-  check_struct_size(&call);
+  check_struct_size(&call, FIRST_LAYOUT(gmc_object_options, unit_scale));
   check_non_finite(&coordinates, 0, 12, "vertex");
   check_u32(&faces, 4 * sizeof(uint32_t), 4, GMC_STATUS_INVALID_ARGUMENT, "triangle 1");
   check_u32(&faces, 4 * sizeof(uint32_t), UINT32_MAX, GMC_STATUS_INVALID_ARGUMENT, "triangle 1");
@@ -438,7 +443,7 @@ static void bad_gripper_input(void) {
   options.closing_joint_count = 1;
   call.defaults = &options;
   CHECK_NON_FINITE_FIELD(&call, gmc_gripper_options, approach_axis, "approach");
-  check_struct_size(&call);
+  check_struct_size(&call, FIRST_LAYOUT(gmc_gripper_options, closing_joint_count));
   check_size(&call, offsetof(gmc_gripper_options, closing_joint_count), SIZE_MAX, GMC_STATUS_INVALID_ARGUMENT,
              "options.closing_joints");
   check_size(&call, offsetof(gmc_gripper_options, search_path_count), SIZE_MAX, GMC_STATUS_NULL_POINTER,
@@ -584,7 +589,7 @@ static void bad_evaluator_input(void) {
   check_u32(&call, offsetof(gmc_evaluator_options, gws.cone_edges), UINT32_MAX, GMC_STATUS_INVALID_ARGUMENT,
             "wrenches");
   check_u32(&call, offsetof(gmc_evaluator_options, gws.struct_size), 0, GMC_STATUS_INVALID_ARGUMENT, "gws");
-  check_struct_size(&call);
+  check_struct_size(&call, FIRST_LAYOUT(gmc_evaluator_options, closing_tolerance));
 
   contact_callback.struct_size = sizeof contact_callback;
   contact_callback.user_data = NULL;
@@ -594,7 +599,7 @@ static void bad_evaluator_input(void) {
   gws.defaults = &params;
   CHECK_NON_FINITE_FIELD(&gws, gmc_gws_params, torque_reference, "torque_reference");
   check_unknown_enum(&gws, offsetof(gmc_gws_params, method), 2, "method");
-  check_struct_size(&gws);
+  check_struct_size(&gws, FIRST_LAYOUT(gmc_gws_params, torsional_friction));
 
   CHECK_OK(gmc_demonstration_options_default(&demonstration));
   demonstration.count = 1;
@@ -623,7 +628,7 @@ static void bad_evaluator_input(void) {
             GMC_STATUS_INVALID_ARGUMENT, "tilt_rings");
   /* Without tilt rings, ring directions are not used. */
   check_u32(&demonstrate, offsetof(gmc_demonstration_options, ring_directions), UINT32_MAX, GMC_STATUS_OK, "");
-  check_struct_size(&demonstrate);
+  check_struct_size(&demonstrate, FIRST_LAYOUT(gmc_demonstration_options, max_surface_points));
 
   CHECK_NULL(gmc_evaluator_options_default(NULL), "options");
   CHECK_NULL(gmc_evaluator_new_builtin(NULL, object, NULL, &out), "gripper");
@@ -739,7 +744,7 @@ static void bad_learner_input(void) {
   check_size(&call, offsetof(gmc_learner_options, subsample), 0, GMC_STATUS_INVALID_ARGUMENT, "subsample");
   check_size(&call, offsetof(gmc_learner_options, subsample), SIZE_MAX, GMC_STATUS_OK, "");
   check_size(&call, offsetof(gmc_learner_options, burn_in), SIZE_MAX, GMC_STATUS_OK, "");
-  check_struct_size(&call);
+  check_struct_size(&call, FIRST_LAYOUT(gmc_learner_options, sketch_seed));
 
   CHECK_NULL(gmc_learner_options_default(NULL), "out");
   CHECK_NULL(gmc_learner_new(NULL, DEMONSTRATIONS, 2, NULL, &learner), "evaluator");
@@ -874,7 +879,7 @@ static void bad_sampler_input(void) {
              "dart_mode_count");
   check_size(&darting_call, offsetof(gmc_sampler_options, dart_mode_count), SIZE_MAX / 16 + 1,
              GMC_STATUS_INVALID_ARGUMENT, "dart_modes");
-  check_struct_size(&call);
+  check_struct_size(&call, FIRST_LAYOUT(gmc_sampler_options, dart_covariances));
 
   CHECK_NULL(gmc_sampler_options_default(NULL), "out");
   CHECK_NULL(gmc_sampler_new_euclidean(2, NULL, &target, NULL, &sampler), "start");
