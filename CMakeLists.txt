@@ -41,9 +41,15 @@ set(GRASPMC_STATIC_DEPENDENCIES gcc_s util rt pthread m dl c)
 
 set(GRASPMC_CARGO_PROFILE "release" CACHE STRING
     "The cargo profile the library is built with (the tests use `ci`: release with debug assertions)")
-# The library package alone: the workspace's command-line program (cli/) and its dependencies
-# are not built.
-set(_cargo_flags --profile "${GRASPMC_CARGO_PROFILE}" --package graspmc --lib)
+# What cargo builds: the library package alone by default, so the workspace's command-line
+# program (cli/) and its dependencies are not built. A cargo build resolves the features of the
+# dependencies over what it builds, so the tests' build of the library (the dev-dependencies and
+# the program's dependencies enable features of shared ones) differs from this one; the test
+# script passes the tests' selection (--workspace --all-targets) to reuse that build as is.
+set(GRASPMC_CARGO_SELECTION "--package;graspmc;--lib" CACHE STRING
+    "The cargo build's package and target selection (a list; the library alone by default)")
+set(_cargo_flags --profile "${GRASPMC_CARGO_PROFILE}" ${GRASPMC_CARGO_SELECTION})
+list(JOIN GRASPMC_CARGO_SELECTION " " _cargo_selection_text)
 if(GRASPMC_OFFLINE)
   list(APPEND _cargo_flags --offline --locked)
 endif()
@@ -63,7 +69,7 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -E copy "${_cargo_out}/libgraspmc.a" "${_lib_dir}/libgraspmc.a"
   DEPENDS ${_rust_sources} "${CMAKE_CURRENT_SOURCE_DIR}/Cargo.toml" "${CMAKE_CURRENT_SOURCE_DIR}/build.rs"
   BYPRODUCTS "${_lib_dir}/${GRASPMC_SONAME}" "${_lib_dir}/libgraspmc.so"
-  COMMENT "cargo build --profile ${GRASPMC_CARGO_PROFILE} --package graspmc --lib (graspmc ${PROJECT_VERSION})"
+  COMMENT "cargo build --profile ${GRASPMC_CARGO_PROFILE} ${_cargo_selection_text} (graspmc ${PROJECT_VERSION})"
   USES_TERMINAL
   VERBATIM)
 add_custom_target(graspmc_cargo ALL DEPENDS "${_lib_dir}/${GRASPMC_REALNAME}" "${_lib_dir}/libgraspmc.a")

@@ -60,7 +60,10 @@ need_rust_components
 step "cargo fmt --check"
 cargo fmt --all -- --check
 
-# One optimised build with debug assertions (the `ci` profile) serves every step below. Clippy
+# One optimised build with debug assertions (the `ci` profile) serves every step below, each
+# over the whole workspace with all its targets' dependencies: cargo resolves the features of
+# the dependencies over what one command selects, so a command that selected less (the library
+# package alone, say) would build the library once more. Clippy
 # takes the same profile so that the build scripts and proc macros it builds serve the tests
 # too (the dev profile optimises them, which made this step three times as long).
 step "cargo clippy (ci profile)"
@@ -88,7 +91,7 @@ step "Rust tests: unit, integration, header drift, and the long statistical test
 # single-threaded ones overlap (187 against 221 s on 2 cores); cargo test otherwise.
 if cargo nextest --version >/dev/null 2>&1; then
   cargo nextest run --locked --cargo-profile ci --workspace --run-ignored all --no-fail-fast
-  cargo test --locked --profile ci --package graspmc --doc
+  cargo test --locked --profile ci --workspace --doc
 else
   cargo test --locked --profile ci --workspace -- --include-ignored
 fi
@@ -131,7 +134,11 @@ fuzz_target() {
 mapfile -t fuzz_runs < <(cd fuzz && cargo fuzz list | sed 's/^/fuzz_target /')
 in_parallel "${fuzz_runs[@]}"
 
-cmake_common=(-DGRASPMC_CARGO_TARGET_DIR="$root/target" -DGRASPMC_CARGO_PROFILE=ci)
+# The C library is the tests' build: the same target folder, profile and selection (the library
+# alone would resolve the dependencies' features without the dev-dependencies' and the
+# program's, and so rebuild nalgebra, parry and the library: 95 CPU-seconds).
+cmake_common=(-DGRASPMC_CARGO_TARGET_DIR="$root/target" -DGRASPMC_CARGO_PROFILE=ci
+  "-DGRASPMC_CARGO_SELECTION=--workspace;--all-targets")
 
 step "C/C++ tests with AddressSanitizer and UBSan"
 cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Debug -DGRASPMC_SANITIZE=ON "${cmake_common[@]}" >/dev/null

@@ -141,13 +141,15 @@ fn agreement(seed: u64, sets: usize, torsional: f64) -> Tally {
 /// The seed of the agreement sets: the default run checks a prefix of the long run's.
 const AGREEMENT_SEED: u64 = 0x6753_0001;
 
-/// The long agreement: `GRASPMC_AGREEMENT_SETS` sets (3,000 by default, about a minute of Qhull
-/// on one core; 10,000 by hand, about 3 CPU-minutes, where the largest sets of 8 contacts × 16
-/// edges take Qhull up to ~0.25 s each).
+/// The long agreement: `GRASPMC_AGREEMENT_SETS` sets (1,000 by default, about 30 CPU-seconds of
+/// Qhull, where the largest sets of 8 contacts × 16 edges take up to ~0.25 s each; 10,000 by
+/// hand). At 1,000 every path of the fast code is taken over 150 times (degenerate 159,
+/// rejected 247, expanded 594) and a fault in 0.3 % of the sets shows with 95 % probability;
+/// three times the sets tripled the cost and found nothing more.
 #[test]
-#[ignore = "about a CPU-minute of Qhull; run with --release -- --ignored"]
+#[ignore = "about 30 CPU-seconds of Qhull; run with --release -- --ignored"]
 fn fast_path_matches_qhull_on_thousands_of_random_sets() {
-    let sets = std::env::var("GRASPMC_AGREEMENT_SETS").map_or(3_000, |v| v.parse().expect("a set count"));
+    let sets = std::env::var("GRASPMC_AGREEMENT_SETS").map_or(1_000, |v| v.parse().expect("a set count"));
     let tally = agreement(AGREEMENT_SEED, sets, 0.0);
     eprintln!("fast vs qhull, {sets} sets: {tally:?}");
     assert!(tally.force_closure > sets / 10, "{tally:?}");
