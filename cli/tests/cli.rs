@@ -36,6 +36,18 @@ fn graspmc_ok(args: &[&str]) -> String {
     String::from_utf8_lossy(&output.stdout).into_owned()
 }
 
+/// Runs `graspmc` with `args` and fails the test unless it exits with `code` and its standard
+/// error names `named`.
+fn assert_fails(args: &[&str], code: i32, named: &str) {
+    let output = graspmc(args);
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(code), "graspmc {args:?}: {message}");
+    assert!(
+        message.contains(named),
+        "graspmc {args:?} should name {named}: {message}"
+    );
+}
+
 fn path_arg(path: &Path) -> &str {
     path.to_str().expect("temporary paths are UTF-8")
 }
@@ -106,18 +118,7 @@ fn bad_arguments_exit_with_code_2_and_say_what_is_wrong() {
         (&["experiment", "--c-values=0.05,nan"], "--c-values"),
     ];
     for (args, named) in cases {
-        let output = graspmc(args);
-        assert_eq!(
-            output.status.code(),
-            Some(2),
-            "graspmc {args:?}: {}",
-            stderr(&output)
-        );
-        assert!(
-            stderr(&output).contains(named),
-            "graspmc {args:?} should name {named}: {}",
-            stderr(&output)
-        );
+        assert_fails(args, 2, named);
     }
 }
 
@@ -126,19 +127,17 @@ fn a_learner_option_out_of_range_is_a_usage_error() {
     let dir = tempfile::tempdir().unwrap();
     let demos = dir.path().join("demos.csv");
     std::fs::write(&demos, format!("{POSE_HEADER}\n0,0,0.3,1,0,0,0\n")).unwrap();
-    let output = graspmc(&[
-        "learn",
-        "--demos",
-        path_arg(&demos),
-        "--c=-1",
-        "--object",
-        "plate",
-    ]);
-    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
-    assert!(
-        stderr(&output).contains("translation_weight"),
-        "{}",
-        stderr(&output)
+    assert_fails(
+        &[
+            "learn",
+            "--demos",
+            path_arg(&demos),
+            "--c=-1",
+            "--object",
+            "plate",
+        ],
+        2,
+        "translation_weight",
     );
 }
 
@@ -154,18 +153,7 @@ fn a_missing_mesh_file_exits_with_code_1_naming_it() {
         if args[0] == "evaluate" {
             args[1] = path_arg(&poses);
         }
-        let output = graspmc(&args);
-        assert_eq!(
-            output.status.code(),
-            Some(1),
-            "graspmc {args:?}: {}",
-            stderr(&output)
-        );
-        assert!(
-            stderr(&output).contains(path_arg(&missing)),
-            "{}",
-            stderr(&output)
-        );
+        assert_fails(&args, 1, path_arg(&missing));
     }
 }
 
