@@ -6,7 +6,6 @@
 #![allow(dead_code, unused_imports)]
 
 pub mod real_grippers;
-mod shared_data;
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -18,12 +17,12 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use rand::{Rng, RngExt};
 
 pub use real_grippers::REAL_GRIPPERS;
-pub use shared_data::shared_data;
+pub use real_grippers::{shared_data, shared_data_path};
 
 /// `../shared/data` beside the crate; fails the test, naming the path, where it is absent
 /// (inside CI or not).
 pub fn required_shared_data() -> PathBuf {
-    let path = shared_data::shared_data_path();
+    let path = shared_data_path();
     assert!(
         path.is_dir(),
         "the real grippers and objects are needed at {}",

@@ -26,7 +26,8 @@ pub const REAL_GRIPPERS: [&str; 8] = [
 #[path = "shared_data.rs"]
 mod shared_data;
 
-pub use shared_data::shared_data;
+#[allow(unused_imports)] // `shared_data_path` serves tests/common; benchmarks and examples take the rest
+pub use shared_data::{shared_data, shared_data_path};
 
 /// The gripper `name` of ../shared/data with its inferred spec; `None` without the data.
 pub fn real_gripper(name: &str) -> Option<Arc<Gripper>> {

@@ -1,5 +1,6 @@
 //! Where the real grippers and objects of the tests are: `../shared/data` beside the crate.
-//! Included by `mod.rs` and by `real_grippers.rs`, which benchmarks and examples include alone.
+//! Included by `real_grippers.rs` (a submodule of `mod.rs`, and included alone by benchmarks and
+//! examples).
 
 use std::path::PathBuf;
 
