@@ -281,7 +281,7 @@ impl BuiltinEvaluator {
         let mut patch = Vec::new();
         for (collision, pose) in self.placed_shapes(grasp, links, link_poses) {
             touching_points(
-                collision.shape.as_ref(),
+                collision,
                 &pose,
                 &self.object,
                 &self.surface,

@@ -54,14 +54,13 @@
 //! its principal axis. They span the patch, so the torques they can resist are kept.
 
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
-use parry3d_f64::math::{Pose as ParryPose, Vector};
-use parry3d_f64::query::{
-    ContactManifold, DefaultQueryDispatcher, PersistentQueryDispatcher, TrackedContact,
-};
+use parry3d_f64::math::Vector;
+use parry3d_f64::query::TrackedContact;
 use parry3d_f64::shape::{PolygonalFeature, Shape};
 
-use super::EvaluateError;
-use crate::geometry::{from_parry_vector, to_parry_pose};
+use super::{EvaluateError, proximity};
+use crate::geometry::from_parry_vector;
+use crate::gripper::QueryShape;
 use crate::object::GraspObject;
 use crate::pose::Pose;
 use crate::quality::Contact;
@@ -318,55 +317,27 @@ fn finger_face_normal(
     Some((outward, on_border))
 }
 
-/// Calls `visit` with finger part `index` of `shape` and its pose in the shape's frame (`None`:
-/// the identity): a part of a composite shape, else the shape itself.
-fn with_part(shape: &dyn Shape, index: u32, visit: &mut dyn FnMut(&dyn Shape, Option<&ParryPose>)) {
-    match shape.as_composite_shape() {
-        Some(composite) => composite.map_part_at(index, &mut |pose, part, _| visit(part, pose)),
-        None => visit(shape, None),
-    }
-}
-
 /// The contact points (object frame) and inward normals between a shape at `pose` and the
 /// object, within `prediction` metres (see the module documentation).
 pub(crate) fn touching_points(
-    shape: &dyn Shape,
+    shape: &QueryShape,
     pose: &Pose,
     object: &GraspObject,
     surface: &SurfaceNormals,
     prediction: f64,
     out: &mut Vec<TouchingPoint>,
 ) -> Result<(), EvaluateError> {
-    let mut manifolds: Vec<ContactManifold<(), ()>> = Vec::new();
-    let shape_pose = to_parry_pose(pose);
-    // The object sits at the identity, so the object's pose in the shape frame is the inverse.
-    // A fresh workspace each time: no manifold of another pose is updated instead of computed.
-    DefaultQueryDispatcher
-        .contact_manifolds(
-            &shape_pose.inverse(),
-            shape,
-            object.trimesh(),
-            prediction,
-            &mut manifolds,
-            &mut None,
-        )
-        .map_err(|unsupported| EvaluateError::Geometry(format!("{unsupported:?}")))?;
-    for manifold in &manifolds {
-        // local_n1 is the finger part's outward normal in the part's frame: where it pushes.
-        let Some(manifold_normal) = manifold.local_n1.try_normalize() else {
-            continue;
-        };
-        let touching: Vec<&TrackedContact<()>> = manifold
-            .points
-            .iter()
-            .filter(|point| point.dist <= prediction)
-            .collect();
-        if touching.is_empty() {
-            continue;
-        }
-        with_part(shape, manifold.subshape1, &mut |part, part_pose| {
-            let to_object = part_pose.map_or(shape_pose, |p| shape_pose * *p);
-            for point in &touching {
+    proximity::object_manifolds(
+        shape,
+        pose,
+        object,
+        prediction,
+        &mut |part, to_object, manifold| {
+            // local_n1 is the finger part's outward normal in the part's frame: where it pushes.
+            let Some(manifold_normal) = manifold.local_n1.try_normalize() else {
+                return;
+            };
+            for point in manifold.points.iter().filter(|point| point.dist <= prediction) {
                 let on_object = manifold
                     .subshape_pos2()
                     .map_or(point.local_p2, |p| p.transform_point(point.local_p2));
@@ -409,9 +380,8 @@ pub(crate) fn touching_points(
                     source,
                 });
             }
-        });
-    }
-    Ok(())
+        },
+    )
 }
 
 /// Points closer than this (metres) are one contact: neighbouring triangles of a mesh report
@@ -519,7 +489,8 @@ pub(crate) fn representative_contacts(contacts: &[TouchingPoint], count: usize) 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{TriangleMesh, from_parry_vector, to_parry_vector};
+    use crate::geometry::{TriangleMesh, from_parry_vector, to_parry_pose, to_parry_vector};
+    use crate::gripper::ShapeRepresentation;
     use crate::object::ObjectOptions;
     use nalgebra::UnitQuaternion;
     use parry3d_f64::shape::{Compound, ConvexPolyhedron, Cuboid, SharedShape};
@@ -562,19 +533,36 @@ mod tests {
                 (to_parry_pose(&piece_pose), SharedShape::new(piece))
             })
             .to_vec();
-        let finger = Compound::new(pieces);
+        // Queried piece by piece (a convex decomposition), and as one shape through parry's
+        // composite query (as a mesh link is): the same normals either way.
+        let finger = QueryShape {
+            link: 0,
+            origin: Pose::identity(),
+            shape: SharedShape::new(Compound::new(pieces.clone())),
+            representation: ShapeRepresentation::ConvexDecomposition,
+            pieces,
+            surface_point: Vector3::zeros(),
+            sphere_center: Vector3::zeros(),
+            sphere_radius: 0.03,
+        };
+        let as_one_shape = QueryShape {
+            pieces: Vec::new(),
+            ..finger.clone()
+        };
         let edge = 0.02 * 2f64.sqrt();
         let pose = Pose::from_translation(Vector3::new(0.0013, edge + 1e-4, 0.0));
-        let mut points = Vec::new();
-        touching_points(&finger, &pose, &object, &surface, 5e-4, &mut points).unwrap();
-        let on_edge: Vec<_> = points
-            .iter()
-            .filter(|p| (p.contact.point.y - edge).abs() < 1e-9)
-            .collect();
-        assert!(!on_edge.is_empty(), "{points:?}");
-        for point in on_edge {
-            assert!((point.contact.normal + Vector3::y()).norm() < 1e-9, "{point:?}");
-            assert_eq!(point.source, NormalSource::FingerFace);
+        for shape in [finger, as_one_shape] {
+            let mut points = Vec::new();
+            touching_points(&shape, &pose, &object, &surface, 5e-4, &mut points).unwrap();
+            let on_edge: Vec<_> = points
+                .iter()
+                .filter(|p| (p.contact.point.y - edge).abs() < 1e-9)
+                .collect();
+            assert!(!on_edge.is_empty(), "{points:?}");
+            for point in on_edge {
+                assert!((point.contact.normal + Vector3::y()).norm() < 1e-9, "{point:?}");
+                assert_eq!(point.source, NormalSource::FingerFace);
+            }
         }
     }
 

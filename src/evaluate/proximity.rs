@@ -11,8 +11,11 @@
 
 use nalgebra::Vector3;
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
-use parry3d_f64::math::Pose as ParryPose;
-use parry3d_f64::query::{self, ShapeCastOptions};
+use parry3d_f64::math::{Pose as ParryPose, Vector};
+use parry3d_f64::query::details::NormalConstraints;
+use parry3d_f64::query::{
+    self, ContactManifold, DefaultQueryDispatcher, PersistentQueryDispatcher, ShapeCastOptions,
+};
 use parry3d_f64::shape::{Shape, Triangle};
 
 use super::EvaluateError;
@@ -25,13 +28,13 @@ pub(crate) fn geometry_error(unsupported: impl std::fmt::Debug) -> EvaluateError
     EvaluateError::Geometry(format!("{unsupported:?}"))
 }
 
-/// The object's triangles whose boxes meet `local_box` placed at `pose` (object frame), in
-/// the frame of the box and the object frame both.
+/// The object's triangles (index and triangle) whose boxes meet `local_box` placed at `pose`
+/// (object frame), in the frame of the box and the object frame both.
 fn candidates<'a>(
     object: &'a GraspObject,
     pose: &ParryPose,
     local_box: Aabb,
-) -> impl Iterator<Item = Triangle> + 'a {
+) -> impl Iterator<Item = (u32, Triangle)> + 'a {
     let world_box = local_box.transform_by(pose);
     let inverse = pose.inverse();
     let mesh = object.trimesh();
@@ -40,8 +43,8 @@ fn candidates<'a>(
             let node_box = node.aabb();
             node_box.intersects(&world_box) && node_box.transform_by(&inverse).intersects(&local_box)
         })
-        .map(|index| mesh.triangle(index))
-        .filter(move |triangle| {
+        .map(|index| (index, mesh.triangle(index)))
+        .filter(move |(_, triangle)| {
             let corners = [triangle.a, triangle.b, triangle.c].map(|corner| inverse.transform_point(corner));
             Aabb::from_points(corners).intersects(&local_box)
         })
@@ -76,7 +79,7 @@ pub(crate) fn intersects_object(
         return Ok(hit.intersecting);
     }
     for (piece_pose, piece) in placed_pieces(shape, pose) {
-        for triangle in candidates(object, &piece_pose, piece.compute_local_aabb()) {
+        for (_, triangle) in candidates(object, &piece_pose, piece.compute_local_aabb()) {
             let hit = query::intersection_test(&piece_pose, piece, &ParryPose::IDENTITY, &triangle)
                 .map_err(geometry_error)?;
             if hit.intersecting {
@@ -110,7 +113,7 @@ pub(crate) fn object_gap(
     for (piece_pose, piece) in placed_pieces(shape, pose) {
         let local_box = piece.compute_local_aabb();
         let inverse = piece_pose.inverse();
-        for triangle in candidates(object, &piece_pose, local_box.loosened(reach)) {
+        for (_, triangle) in candidates(object, &piece_pose, local_box.loosened(reach)) {
             // A triangle whose box misses the piece's box loosened by the smallest gap found
             // so far cannot be nearer.
             let corners = [triangle.a, triangle.b, triangle.c].map(|corner| inverse.transform_point(corner));
@@ -174,7 +177,7 @@ pub(crate) fn object_impact(
             local_box.mins + local_travel,
             local_box.maxs + local_travel,
         ));
-        for triangle in candidates(object, &piece_pose, swept) {
+        for (_, triangle) in candidates(object, &piece_pose, swept) {
             // Only an earlier impact than the first found so far matters.
             if let Some(time) = cast(&piece_pose, piece, &triangle, first.unwrap_or(1.0))? {
                 first = Some(first.map_or(time, |earlier| earlier.min(time)));
@@ -182,4 +185,71 @@ pub(crate) fn object_impact(
         }
     }
     Ok(first)
+}
+
+/// Calls `visit` with every contact manifold between `shape` at `pose` (object frame) and an
+/// object triangle within `prediction`, with the part of the shape it is of (a convex piece, a
+/// mesh link's triangle, or the shape itself) and that part's pose in the object frame. Each
+/// manifold is computed afresh (no cached normal or points of another pose), its `subshape2`
+/// the object triangle's index, and against the object's normal constraints (its pseudo-normals
+/// at internal edges), as parry's mesh manifolds are.
+pub(crate) fn object_manifolds(
+    shape: &QueryShape,
+    pose: &Pose,
+    object: &GraspObject,
+    prediction: f64,
+    visit: &mut dyn FnMut(&dyn Shape, &ParryPose, &ContactManifold<(), ()>),
+) -> Result<(), EvaluateError> {
+    let shape_pose = to_parry_pose(pose);
+    if shape.pieces.is_empty() {
+        let mut manifolds: Vec<ContactManifold<(), ()>> = Vec::new();
+        // The object sits at the identity: its pose in the shape frame is the inverse.
+        DefaultQueryDispatcher
+            .contact_manifolds(
+                &shape_pose.inverse(),
+                shape.shape.as_ref(),
+                object.trimesh(),
+                prediction,
+                &mut manifolds,
+                &mut None,
+            )
+            .map_err(geometry_error)?;
+        for manifold in &manifolds {
+            match shape.shape.as_composite_shape() {
+                Some(composite) => composite.map_part_at(manifold.subshape1, &mut |part_pose, part, _| {
+                    visit(part, &part_pose.map_or(shape_pose, |p| shape_pose * *p), manifold)
+                }),
+                None => visit(shape.shape.as_ref(), &shape_pose, manifold),
+            }
+        }
+        return Ok(());
+    }
+    let mesh = object.trimesh();
+    let mut manifold = ContactManifold::<(), ()>::new();
+    for (index, (piece_pose, piece)) in shape.pieces.iter().enumerate() {
+        let placed = shape_pose * *piece_pose;
+        let to_piece = placed.inverse();
+        let near = piece.compute_local_aabb().loosened(prediction);
+        for (triangle_index, triangle) in candidates(object, &placed, near) {
+            let constraints = mesh.triangle_normal_constraints(triangle_index);
+            manifold.clear();
+            manifold.subshape1 = index as u32;
+            manifold.subshape2 = triangle_index;
+            manifold.local_n1 = Vector::ZERO;
+            manifold.local_n2 = Vector::ZERO;
+            DefaultQueryDispatcher
+                .contact_manifold_convex_convex(
+                    &to_piece,
+                    piece.as_ref(),
+                    &triangle,
+                    None,
+                    constraints.as_ref().map(|c| c as &dyn NormalConstraints),
+                    prediction,
+                    &mut manifold,
+                )
+                .map_err(geometry_error)?;
+            visit(piece.as_ref(), &placed, &manifold);
+        }
+    }
+    Ok(())
 }
