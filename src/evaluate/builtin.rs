@@ -27,7 +27,7 @@ use std::sync::Arc;
 
 use super::closing::{
     ClosingPlan, ClosingResolution, Impact, Obstacle, Stop, advancing_time_of_impact, inside_object,
-    linear_time_of_impact, near_object,
+    linear_time_of_impact, mover_poses, near_object,
 };
 use super::contacts::{SurfaceNormals, TouchingPoint, representative_contacts, touching_points};
 use super::proximity::intersects_object;
@@ -229,22 +229,21 @@ impl BuiltinEvaluator {
             })
             .collect();
         let mut closure = closure.to_vec();
-        // The pose of each moving shape at closure t: the links' poses computed once per t.
-        let mut poses_at = |t: f64, out: &mut Vec<Pose>| {
+        // The pose of every link (object frame) at closure t.
+        let mut link_poses_at = |t: f64| {
             closure[index] = t;
-            let poses = self
+            let mut poses = self
                 .gripper
                 .link_poses_in_frame(&self.gripper.joint_values(&closure));
-            out.clear();
-            out.extend(movers.iter().map(|mover| {
-                let shape = &shapes[mover.shape];
-                grasp.compose(&poses[shape.link]).compose(&shape.origin)
-            }));
+            for pose in &mut poses {
+                *pose = grasp.compose(pose);
+            }
+            poses
         };
         if finger.is_linear {
             let (mut start, mut end) = (Vec::new(), Vec::new());
-            poses_at(0.0, &mut start);
-            poses_at(1.0, &mut end);
+            mover_poses(&self.shapes, movers, &link_poses_at(0.0), &mut start);
+            mover_poses(&self.shapes, movers, &link_poses_at(1.0), &mut end);
             linear_time_of_impact(
                 &self.shapes,
                 movers,
@@ -262,7 +261,7 @@ impl BuiltinEvaluator {
             advancing_time_of_impact(
                 &self.shapes,
                 movers,
-                &mut poses_at,
+                &mut link_poses_at,
                 &obstacles,
                 &self.plan,
                 &self.object,

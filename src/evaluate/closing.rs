@@ -4,10 +4,16 @@
 //! everything else stays put: the object, the palm, and the other fingers at their current
 //! closure. A finger whose joints are all prismatic translates its shapes linearly: parry's
 //! linear shape cast gives the exact time of impact. Any other finger closes by conservative
-//! advancement: at each step the gap between each of its shapes and what it may hit is measured
-//! and the finger advances by the gap divided by a bound on the speed of the shape's points,
-//! so that no point can travel farther than the gap; it stops when a gap falls within the
-//! closing tolerance. The finger never passes through anything, whatever its path.
+//! advancement: the gap between each of its shapes and what it may hit is measured, and the
+//! finger advances no farther than lets any point of the shape travel the gap; it stops when
+//! a gap falls within the closing tolerance. The finger never passes through anything,
+//! whatever its path. How far a point can travel comes from two bounds, the larger step of the
+//! two standing: one on its speed over the whole closure, and one from the joints' axes where
+//! the finger is (the speed of the shape's bounding sphere there, with a bound on how fast
+//! the points' velocities change), which is the tighter near contact where the joints' motions
+//! partly cancel (a parallel linkage keeps its pad from turning). Only the shape whose bound
+//! limits the advance is measured again at each step; the others keep the closure their last
+//! measurement let them reach.
 //!
 //! Gaps are measured cheaply where they are large: a bounding sphere against the object's
 //! bounding box or against another shape's bounding sphere first, then a contact query within
@@ -60,12 +66,78 @@ pub(crate) struct Impact {
 }
 
 /// A shape of a closing finger.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub(crate) struct Mover {
     /// Its index in the gripper's [`QueryShapes`].
     pub shape: usize,
     /// A bound on the speed of any of its points, metres per unit of closure.
     pub speed: f64,
+    /// A bound on the rate of change of any of its points' velocities, metres per unit of
+    /// closure squared.
+    acceleration: f64,
+    /// The moving joints between the palm and its link.
+    chain: Vec<ChainJoint>,
+}
+
+/// A joint that moves a closing shape, with its rate (joint units per unit of closure).
+#[derive(Clone, Debug)]
+struct ChainJoint {
+    parent: usize,
+    origin: Pose,
+    axis: Vector3<f64>,
+    revolute: bool,
+    rate: f64,
+}
+
+impl Mover {
+    /// A bound on the speed of the mover's points at the closure whose link poses (object
+    /// frame) are `links`: the speed of its bounding sphere's centre plus the angular speed
+    /// times the sphere's radius, from the joints' axes there.
+    fn speed_at(&self, shape: &QueryShape, links: &[Pose]) -> f64 {
+        let centre = links[shape.link]
+            .compose(&shape.origin)
+            .transform_point(&shape.sphere_center);
+        let (mut angular, mut linear) = (Vector3::zeros(), Vector3::zeros());
+        for joint in &self.chain {
+            let frame = links[joint.parent].compose(&joint.origin);
+            let axis = frame.orientation() * joint.axis * joint.rate;
+            if joint.revolute {
+                angular += axis;
+                linear += axis.cross(&(centre - frame.position()));
+            } else {
+                linear += axis;
+            }
+        }
+        linear.norm() + angular.norm() * shape.sphere_radius
+    }
+
+    /// How far the finger may close from a closure at which the mover's gap is at least `gap`
+    /// and its speed bound there `speed_there` without the mover's points travelling `gap`:
+    /// the larger of the steps the bound over the whole closure and the bound there (with the
+    /// most its points' velocities can change over the step) allow.
+    fn safe_advance(&self, gap: f64, speed_there: f64) -> f64 {
+        if gap <= 0.0 {
+            return 0.0;
+        }
+        let overall = if self.speed > 0.0 {
+            gap / self.speed
+        } else {
+            f64::INFINITY
+        };
+        // speed_there · s + acceleration · s² / 2 = gap, for s ≥ 0.
+        let root = speed_there * speed_there + 2.0 * self.acceleration * gap;
+        let local = 2.0 * gap / (speed_there + root.sqrt());
+        overall.max(local)
+    }
+}
+
+/// The pose (object frame) of each mover's shape given the links' poses (object frame).
+pub(crate) fn mover_poses(shapes: &QueryShapes, movers: &[Mover], links: &[Pose], out: &mut Vec<Pose>) {
+    out.clear();
+    out.extend(movers.iter().map(|mover| {
+        let shape = &shapes.shapes()[mover.shape];
+        links[shape.link].compose(&shape.origin)
+    }));
 }
 
 /// What the evaluator knows about closing the gripper's fingers, built once.
@@ -92,10 +164,7 @@ impl ClosingPlan {
                     .links
                     .iter()
                     .flat_map(|&link| shapes.of_link(link))
-                    .map(|shape| Mover {
-                        shape,
-                        speed: point_speed_bound(gripper, &shapes.shapes()[shape], &open, &closed),
-                    })
+                    .map(|shape| motion_bounds(gripper, shape, &shapes.shapes()[shape], &open, &closed))
                     .collect()
             })
             .collect::<Vec<Vec<Mover>>>();
@@ -171,32 +240,64 @@ fn joined(gripper: &Gripper, a: usize, b: usize) -> bool {
     reaches(a, b) || reaches(b, a)
 }
 
-/// A bound on the speed (metres per unit of closure) of any point of `shape` while its finger
-/// closes, the joints moving linearly from `open` to `closed` values: each joint on the chain
-/// above the shape's link adds its rate times the farthest the shape's points can be from it
-/// (revolute) or its rate (prismatic).
-fn point_speed_bound(gripper: &Gripper, shape: &QueryShape, open: &[f64], closed: &[f64]) -> f64 {
+/// The mover of `shape` (index `index`) while its finger closes, the joints moving linearly
+/// from `open` to `closed` values, with its bounds: on the speed of its points, each joint on
+/// the chain above the shape's link adding its rate times the farthest the shape's points can
+/// be from it (revolute) or its rate (prismatic); and on the rate of change of their
+/// velocities, each revolute joint's contribution (its rate times its axis crossed with the
+/// point's offset from it) changing at most by its rate times the turning of the axis (the
+/// revolute rates above it times the offset) and the relative speed of the point and the axis
+/// (twice the speed bound), a prismatic joint's by its rate times the turning of its axis.
+fn motion_bounds(gripper: &Gripper, index: usize, shape: &QueryShape, open: &[f64], closed: &[f64]) -> Mover {
     let model = gripper.model();
     let centre = shape.origin.transform_point(&shape.sphere_center);
     // The farthest a point of the shape can be from the frame origin of the current link.
     let mut reach = centre.norm() + shape.sphere_radius;
     let mut speed = 0.0;
+    let mut chain = Vec::new();
     let mut link = shape.link;
-    while let Some(index) = model.joints().iter().position(|joint| joint.child == link) {
-        let joint = &model.joints()[index];
-        let rate = (closed[index] - open[index]).abs();
+    while let Some(joint_index) = model.joints().iter().position(|joint| joint.child == link) {
+        let joint = &model.joints()[joint_index];
+        let rate = closed[joint_index] - open[joint_index];
+        let revolute = matches!(joint.kind, JointKind::Revolute | JointKind::Continuous);
         match joint.kind {
             JointKind::Fixed => {}
             JointKind::Prismatic => {
-                speed += rate;
-                reach += open[index].abs().max(closed[index].abs());
+                speed += rate.abs();
+                reach += open[joint_index].abs().max(closed[joint_index].abs());
             }
-            JointKind::Revolute | JointKind::Continuous => speed += rate * reach,
+            JointKind::Revolute | JointKind::Continuous => speed += rate.abs() * reach,
+        }
+        if joint.kind != JointKind::Fixed && rate != 0.0 {
+            chain.push(ChainJoint {
+                parent: joint.parent,
+                origin: joint.origin,
+                axis: joint.axis.into_inner(),
+                revolute,
+                rate,
+            });
         }
         reach += joint.origin.position().norm();
         link = joint.parent;
     }
-    speed
+    // `reach` now bounds the offset of the shape's points from every joint of the chain.
+    let turning: f64 = chain.iter().filter(|j| j.revolute).map(|j| j.rate.abs()).sum();
+    let acceleration = chain
+        .iter()
+        .map(|joint| {
+            if joint.revolute {
+                joint.rate.abs() * (turning * reach + 2.0 * speed)
+            } else {
+                joint.rate.abs() * turning
+            }
+        })
+        .sum();
+    Mover {
+        shape: index,
+        speed,
+        acceleration,
+        chain,
+    }
 }
 
 /// A shape of the gripper that stays put while a finger closes, placed in the object frame.
@@ -256,46 +357,97 @@ fn obstacle_gap(
     Ok(contact.map_or(reach, |contact| contact.dist.max(0.0)))
 }
 
+/// What is known of a closing finger's shape: the closure up to which it cannot touch
+/// anything, and its gap at the current closure if that was measured there.
+#[derive(Clone, Copy, Debug)]
+struct SafeUntil {
+    /// The shape cannot come within its gap of anything before this closure.
+    closure: f64,
+    /// The gap measured at the current closure, and what it was to.
+    measured: Option<(f64, Stop)>,
+}
+
 /// The first closure at which a finger moving along any path comes within the tolerance of
-/// the object or of an obstacle, or `None` if it closes fully without. `poses_at(t, out)`
-/// writes the pose (object frame) of each mover's shape at closure `t`.
+/// the object or of an obstacle, or `None` if it closes fully without. `link_poses_at(t)` is
+/// the pose (object frame) of every link at closure `t`.
+///
+/// Each shape's measured gap gives a closure up to which it cannot touch anything (see
+/// [`Mover::safe_advance`]); the finger advances to the earliest of these, and only the shape
+/// that set it is measured afresh, until the earliest is set by a shape measured at the
+/// current closure: shapes far from anything are measured once in many steps.
 pub(crate) fn advancing_time_of_impact(
     shapes: &QueryShapes,
     movers: &[Mover],
-    poses_at: &mut dyn FnMut(f64, &mut Vec<Pose>),
+    link_poses_at: &mut dyn FnMut(f64) -> Vec<Pose>,
     obstacles: &[Obstacle],
     plan: &ClosingPlan,
     object: &GraspObject,
     resolution: ClosingResolution,
 ) -> Result<Option<Impact>, EvaluateError> {
+    // Gaps are measured no farther than the reach, and always beyond the tolerance, so that a
+    // gap cut short never reads as a stop.
+    let reach = |bound: f64| bound.max(2.0 * resolution.tolerance).min(resolution.reach);
     let mut poses = Vec::with_capacity(movers.len());
+    // Mover `index` measured at closure `t` (links `links`, shapes `poses`) up to `limit`.
+    let measure = |index: usize, t: f64, links: &[Pose], poses: &[Pose], limit: f64| {
+        let mover = &movers[index];
+        let shape = &shapes.shapes()[mover.shape];
+        let pose = &poses[index];
+        let mut nearest = (object_gap(shape, pose, object, limit)?, Stop::Object);
+        for obstacle in obstacles.iter().filter(|o| plan.is_tested(mover.shape, o.index)) {
+            let obstacle_clearance = obstacle_gap(shape, pose, obstacle, reach(nearest.0))?;
+            nearest = nearest.min_by_gap((obstacle_clearance, Stop::Gripper));
+        }
+        let advance = mover.safe_advance(nearest.0, mover.speed_at(shape, links));
+        Ok::<_, EvaluateError>(SafeUntil {
+            closure: t + advance,
+            measured: Some(nearest),
+        })
+    };
     let mut t = 0.0;
+    let mut links = link_poses_at(t);
+    mover_poses(shapes, movers, &links, &mut poses);
+    // At the open finger every shape is measured, each as far as the shapes measured before
+    // it let the finger advance.
+    let mut safe: Vec<SafeUntil> = Vec::with_capacity(movers.len());
+    let mut earliest = f64::INFINITY;
+    for (index, mover) in movers.iter().enumerate() {
+        let bound = measure(index, t, &links, &poses, reach((earliest - t) * mover.speed))?;
+        earliest = earliest.min(bound.closure);
+        safe.push(bound);
+    }
+    let mut posed = true;
     for _ in 0..MAX_STEPS {
-        poses_at(t, &mut poses);
-        let mut advance = f64::INFINITY;
-        let mut nearest = (f64::INFINITY, Stop::Object);
-        for (mover, pose) in movers.iter().zip(&poses) {
-            let shape = &shapes.shapes()[mover.shape];
-            // Only a gap that would hold this step's advance below what the shapes measured so
-            // far allow matters: gaps beyond that are measured no farther (but always beyond
-            // the tolerance, so that a gap cut short never reads as a stop).
-            let reach = |bound: f64| bound.max(2.0 * resolution.tolerance).min(resolution.reach);
-            let mut clearance = object_gap(shape, pose, object, reach(advance * mover.speed))?;
-            nearest = nearest.min_by_gap((clearance, Stop::Object));
-            for obstacle in obstacles.iter().filter(|o| plan.is_tested(mover.shape, o.index)) {
-                let obstacle_clearance = obstacle_gap(shape, pose, obstacle, reach(clearance))?;
-                nearest = nearest.min_by_gap((obstacle_clearance, Stop::Gripper));
-                clearance = clearance.min(obstacle_clearance);
+        // The shape that limits the advance, measured afresh until it was measured here.
+        let limiting = loop {
+            let Some(index) = (0..movers.len()).min_by(|&a, &b| safe[a].closure.total_cmp(&safe[b].closure))
+            else {
+                return Ok(None);
+            };
+            if safe[index].measured.is_some() || !safe[index].closure.is_finite() {
+                break index;
             }
-            advance = advance.min(clearance / mover.speed);
+            if !posed {
+                links = link_poses_at(t);
+                mover_poses(shapes, movers, &links, &mut poses);
+                posed = true;
+            }
+            safe[index] = measure(index, t, &links, &poses, resolution.reach)?;
+        };
+        let bound = safe[limiting];
+        if let Some((gap, stop)) = bound.measured
+            && gap <= resolution.tolerance
+        {
+            return Ok(Some(Impact { t, stop }));
         }
-        if nearest.0 <= resolution.tolerance {
-            return Ok(Some(Impact { t, stop: nearest.1 }));
-        }
-        if t >= 1.0 || !advance.is_finite() {
+        if t >= 1.0 || !bound.closure.is_finite() {
             return Ok(None);
         }
-        t = (t + advance).min(1.0);
+        t = bound.closure.min(1.0);
+        for bound in &mut safe {
+            bound.measured = None;
+        }
+        posed = false;
     }
     Ok(Some(Impact {
         t,

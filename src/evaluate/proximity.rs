@@ -11,7 +11,7 @@
 
 use nalgebra::Vector3;
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
-use parry3d_f64::math::{Pose as ParryPose, Vector};
+use parry3d_f64::math::{Matrix, Pose as ParryPose, Vector};
 use parry3d_f64::query::details::NormalConstraints;
 use parry3d_f64::query::{
     self, ContactManifold, DefaultQueryDispatcher, PersistentQueryDispatcher, ShapeCastOptions,
@@ -28,38 +28,79 @@ pub(crate) fn geometry_error(unsupported: impl std::fmt::Debug) -> EvaluateError
     EvaluateError::Geometry(format!("{unsupported:?}"))
 }
 
-/// The object's triangles (index and triangle) whose boxes meet `local_box` placed at `pose`
-/// (object frame), in the frame of the box and the object frame both.
-fn candidates<'a>(
-    object: &'a GraspObject,
-    pose: &ParryPose,
+/// A convex piece placed in the object frame, with a box of it in its own frame (its local
+/// box, or that box swept by a motion) and what the box tests need.
+struct PlacedPiece<'a> {
+    piece: &'a dyn Shape,
+    /// From the piece's frame to the object frame.
+    pose: ParryPose,
+    /// From the object frame to the piece's frame.
+    to_local: ParryPose,
+    /// The absolute values of the rotation from the object frame to the piece's frame.
+    abs_to_local: Matrix,
+    /// The box, in the piece's frame.
     local_box: Aabb,
-) -> impl Iterator<Item = (u32, Triangle)> + 'a {
-    let world_box = local_box.transform_by(pose);
-    let inverse = pose.inverse();
-    let mesh = object.trimesh();
-    mesh.bvh()
-        .leaves(move |node| {
-            let node_box = node.aabb();
-            node_box.intersects(&world_box) && node_box.transform_by(&inverse).intersects(&local_box)
-        })
-        .map(|index| (index, mesh.triangle(index)))
-        .filter(move |(_, triangle)| {
-            let corners = [triangle.a, triangle.b, triangle.c].map(|corner| inverse.transform_point(corner));
-            Aabb::from_points(corners).intersects(&local_box)
-        })
+    /// The box's bounding box in the object frame.
+    world_box: Aabb,
 }
 
-/// Each convex piece of `shape` placed at `pose` (object frame).
-fn placed_pieces<'a>(
-    shape: &'a QueryShape,
-    pose: &Pose,
-) -> impl Iterator<Item = (ParryPose, &'a dyn Shape)> + 'a {
+impl<'a> PlacedPiece<'a> {
+    fn new(piece: &'a dyn Shape, pose: ParryPose, local_box: Aabb) -> PlacedPiece<'a> {
+        let to_local = pose.inverse();
+        PlacedPiece {
+            piece,
+            pose,
+            to_local,
+            abs_to_local: Matrix::from_quat(to_local.rotation).abs(),
+            local_box,
+            world_box: local_box.transform_by(&pose),
+        }
+    }
+
+    /// A lower bound of the distance from the box to `world` (a box in the object frame): the
+    /// larger of their distances in the object frame and in the piece's frame (0 when they
+    /// meet in both).
+    fn box_gap(&self, world: &Aabb) -> f64 {
+        let centre = self.to_local.transform_point(world.center());
+        let half = self.abs_to_local * world.half_extents();
+        let in_piece_frame = Aabb::new(centre - half, centre + half);
+        box_distance(&self.world_box, world).max(box_distance(&self.local_box, &in_piece_frame))
+    }
+
+    /// A lower bound of the distance from the box to `triangle` (object frame): the distance
+    /// of the triangle's box in the piece's frame.
+    fn triangle_gap(&self, triangle: &Triangle) -> f64 {
+        let corners =
+            [triangle.a, triangle.b, triangle.c].map(|corner| self.to_local.transform_point(corner));
+        box_distance(&self.local_box, &Aabb::from_points(corners))
+    }
+}
+
+/// The distance between two boxes (0 when they meet).
+fn box_distance(a: &Aabb, b: &Aabb) -> f64 {
+    (a.mins - b.maxs).max(b.mins - a.maxs).max(Vector::ZERO).length()
+}
+
+/// The object's triangles (index and triangle) within `margin` of the piece's box, as far as
+/// the box tests of the object's bounding-volume tree and of each triangle tell.
+fn candidates<'a>(
+    object: &'a GraspObject,
+    piece: &'a PlacedPiece,
+    margin: f64,
+) -> impl Iterator<Item = (u32, Triangle)> + 'a {
+    let mesh = object.trimesh();
+    mesh.bvh()
+        .leaves(move |node| piece.box_gap(&node.aabb()) <= margin)
+        .map(|index| (index, mesh.triangle(index)))
+        .filter(move |(_, triangle)| piece.triangle_gap(triangle) <= margin)
+}
+
+/// Each convex piece of `shape` placed at `pose` (object frame), with its local box.
+fn placed_pieces<'a>(shape: &'a QueryShape, pose: &Pose) -> impl Iterator<Item = PlacedPiece<'a>> + 'a {
     let placed = to_parry_pose(pose);
-    shape
-        .pieces
-        .iter()
-        .map(move |(piece_pose, piece)| (placed * *piece_pose, piece.as_ref()))
+    shape.pieces.iter().map(move |(piece_pose, piece)| {
+        PlacedPiece::new(piece.as_ref(), placed * *piece_pose, piece.compute_local_aabb())
+    })
 }
 
 /// Whether `shape` at `pose` (object frame) intersects the object's surface.
@@ -78,9 +119,9 @@ pub(crate) fn intersects_object(
         .map_err(geometry_error)?;
         return Ok(hit.intersecting);
     }
-    for (piece_pose, piece) in placed_pieces(shape, pose) {
-        for (_, triangle) in candidates(object, &piece_pose, piece.compute_local_aabb()) {
-            let hit = query::intersection_test(&piece_pose, piece, &ParryPose::IDENTITY, &triangle)
+    for piece in placed_pieces(shape, pose) {
+        for (_, triangle) in candidates(object, &piece, 0.0) {
+            let hit = query::intersection_test(&piece.pose, piece.piece, &ParryPose::IDENTITY, &triangle)
                 .map_err(geometry_error)?;
             if hit.intersecting {
                 return Ok(true);
@@ -110,23 +151,35 @@ pub(crate) fn object_gap(
         return Ok(contact.map_or(reach, |contact| contact.dist.clamp(0.0, reach)));
     }
     let mut gap = reach;
-    for (piece_pose, piece) in placed_pieces(shape, pose) {
-        let local_box = piece.compute_local_aabb();
-        let inverse = piece_pose.inverse();
-        for (_, triangle) in candidates(object, &piece_pose, local_box.loosened(reach)) {
-            // A triangle whose box misses the piece's box loosened by the smallest gap found
-            // so far cannot be nearer.
-            let corners = [triangle.a, triangle.b, triangle.c].map(|corner| inverse.transform_point(corner));
-            if gap < reach && !Aabb::from_points(corners).intersects(&local_box.loosened(gap)) {
-                continue;
-            }
-            let contact = query::contact(&piece_pose, piece, &ParryPose::IDENTITY, &triangle, gap)
-                .map_err(geometry_error)?;
-            if let Some(contact) = contact {
-                gap = gap.min(contact.dist.max(0.0));
-                if gap == 0.0 {
-                    return Ok(0.0);
+    let failure = std::cell::Cell::new(None);
+    let mesh = object.trimesh();
+    for piece in placed_pieces(shape, pose) {
+        // The tree's nodes nearest the piece first; a node or triangle no nearer than the
+        // smallest gap found so far is skipped.
+        let nearest = mesh.bvh().find_best(
+            gap,
+            |node, _| piece.box_gap(&node.aabb()),
+            |index, best| {
+                let triangle = mesh.triangle(index);
+                if piece.triangle_gap(&triangle) >= best {
+                    return None;
                 }
+                match query::contact(&piece.pose, piece.piece, &ParryPose::IDENTITY, &triangle, best) {
+                    Ok(contact) => contact.map(|contact| contact.dist.max(0.0)),
+                    Err(unsupported) => {
+                        failure.set(Some(geometry_error(unsupported)));
+                        None
+                    }
+                }
+            },
+        );
+        if let Some(error) = failure.take() {
+            return Err(error);
+        }
+        if let Some((_, nearer)) = nearest {
+            gap = nearer;
+            if gap == 0.0 {
+                return Ok(0.0);
             }
         }
     }
@@ -170,21 +223,68 @@ pub(crate) fn object_impact(
         return cast(&to_parry_pose(start), shape.shape.as_ref(), object.trimesh(), 1.0);
     }
     let mut first: Option<f64> = None;
-    for (piece_pose, piece) in placed_pieces(shape, start) {
-        let local_box = piece.compute_local_aabb();
-        let local_travel = piece_pose.rotation.inverse() * velocity;
-        let swept = local_box.merged(&Aabb::new(
-            local_box.mins + local_travel,
-            local_box.maxs + local_travel,
-        ));
-        for (_, triangle) in candidates(object, &piece_pose, swept) {
-            // Only an earlier impact than the first found so far matters.
-            if let Some(time) = cast(&piece_pose, piece, &triangle, first.unwrap_or(1.0))? {
+    let mesh = object.trimesh();
+    let mut reached: Vec<(f64, Triangle)> = Vec::new();
+    for piece in placed_pieces(shape, start) {
+        let local_travel = piece.to_local.rotation * velocity;
+        let swept = PlacedPiece::new(
+            piece.piece,
+            piece.pose,
+            piece.local_box.merged(&Aabb::new(
+                piece.local_box.mins + local_travel,
+                piece.local_box.maxs + local_travel,
+            )),
+        );
+        // The triangles the moving box reaches, by the time it first reaches their boxes: a
+        // lower bound of their times of impact, so that the cast stops at the first triangle
+        // that cannot be hit before the first impact found.
+        reached.clear();
+        reached.extend(
+            mesh.bvh()
+                .leaves(|node| swept.box_gap(&node.aabb()) <= 0.0)
+                .filter_map(|index| {
+                    let triangle = mesh.triangle(index);
+                    let corners = [triangle.a, triangle.b, triangle.c]
+                        .map(|corner| piece.to_local.transform_point(corner));
+                    let entry = sweep_entry(&piece.local_box, local_travel, &Aabb::from_points(corners))?;
+                    Some((entry, triangle))
+                }),
+        );
+        reached.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (entry, triangle) in &reached {
+            let before = first.unwrap_or(1.0);
+            if *entry > before {
+                break;
+            }
+            if let Some(time) = cast(&piece.pose, piece.piece, triangle, before)? {
                 first = Some(first.map_or(time, |earlier| earlier.min(time)));
             }
         }
     }
     Ok(first)
+}
+
+/// The first time `t ∈ [0, 1]` at which `moving`, translated by `t · travel`, meets `still`
+/// (boxes in one frame), if it does.
+fn sweep_entry(moving: &Aabb, travel: Vector, still: &Aabb) -> Option<f64> {
+    let (mut entry, mut exit) = (0.0f64, 1.0f64);
+    for axis in 0..3 {
+        let (low, high, speed) = (
+            still.mins[axis] - moving.maxs[axis],
+            still.maxs[axis] - moving.mins[axis],
+            travel[axis],
+        );
+        if speed == 0.0 {
+            if low > 0.0 || high < 0.0 {
+                return None;
+            }
+            continue;
+        }
+        let (a, b) = (low / speed, high / speed);
+        entry = entry.max(a.min(b));
+        exit = exit.min(a.max(b));
+    }
+    (entry <= exit).then_some(entry)
 }
 
 /// Calls `visit` with every contact manifold between `shape` at `pose` (object frame) and an
@@ -226,11 +326,8 @@ pub(crate) fn object_manifolds(
     }
     let mesh = object.trimesh();
     let mut manifold = ContactManifold::<(), ()>::new();
-    for (index, (piece_pose, piece)) in shape.pieces.iter().enumerate() {
-        let placed = shape_pose * *piece_pose;
-        let to_piece = placed.inverse();
-        let near = piece.compute_local_aabb().loosened(prediction);
-        for (triangle_index, triangle) in candidates(object, &placed, near) {
+    for (index, piece) in placed_pieces(shape, pose).enumerate() {
+        for (triangle_index, triangle) in candidates(object, &piece, prediction) {
             let constraints = mesh.triangle_normal_constraints(triangle_index);
             manifold.clear();
             manifold.subshape1 = index as u32;
@@ -239,8 +336,8 @@ pub(crate) fn object_manifolds(
             manifold.local_n2 = Vector::ZERO;
             DefaultQueryDispatcher
                 .contact_manifold_convex_convex(
-                    &to_piece,
-                    piece.as_ref(),
+                    &piece.to_local,
+                    piece.piece,
                     &triangle,
                     None,
                     constraints.as_ref().map(|c| c as &dyn NormalConstraints),
@@ -248,7 +345,7 @@ pub(crate) fn object_manifolds(
                     &mut manifold,
                 )
                 .map_err(geometry_error)?;
-            visit(piece.as_ref(), &placed, &manifold);
+            visit(piece.piece, &piece.pose, &manifold);
         }
     }
     Ok(())
