@@ -287,6 +287,10 @@ fn sweep_entry(moving: &Aabb, travel: Vector, still: &Aabb) -> Option<f64> {
     (entry <= exit).then_some(entry)
 }
 
+/// A contact manifold of a part of a gripper shape (the part, its pose in the object frame)
+/// with an object triangle.
+pub(crate) type ManifoldVisitor<'a> = dyn FnMut(&dyn Shape, &ParryPose, &ContactManifold<(), ()>) + 'a;
+
 /// Calls `visit` with every contact manifold between `shape` at `pose` (object frame) and an
 /// object triangle within `prediction`, with the part of the shape it is of (a convex piece, a
 /// mesh link's triangle, or the shape itself) and that part's pose in the object frame. Each
@@ -298,7 +302,7 @@ pub(crate) fn object_manifolds(
     pose: &Pose,
     object: &GraspObject,
     prediction: f64,
-    visit: &mut dyn FnMut(&dyn Shape, &ParryPose, &ContactManifold<(), ()>),
+    visit: &mut ManifoldVisitor,
 ) -> Result<(), EvaluateError> {
     let shape_pose = to_parry_pose(pose);
     if shape.pieces.is_empty() {
