@@ -537,3 +537,89 @@ pub(crate) fn inside_object(object: &GraspObject, point: &Vector3<f64>) -> bool 
 pub(crate) fn near_object(shape: &QueryShape, pose: &Pose, object: &GraspObject) -> bool {
     box_distance(object.bounds(), &pose.transform_point(&shape.sphere_center)) <= shape.sphere_radius
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::from_parry_vector;
+    use crate::gripper::UrdfOptions;
+
+    /// The revolute grippers of ../shared/data (a parallel linkage with mimic joints, two
+    /// multi-phalanx hands), if the data is there.
+    fn revolute_grippers() -> Vec<Gripper> {
+        let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/grippers");
+        ["robotiq_2f_85", "barrett_bh282", "schunk_sdh"]
+            .iter()
+            .filter_map(|name| {
+                let urdf = data.join(format!("{name}/{name}.urdf"));
+                urdf.is_file()
+                    .then(|| Gripper::from_urdf_file(&urdf, None, &UrdfOptions::default()).unwrap())
+            })
+            .collect()
+    }
+
+    /// No vertex of a closing shape moves farther over a step than the bounds the closing
+    /// advances by allow: the speed bound over the whole closure, and the one at the step's
+    /// start with the change of the velocities over the step. A rigid motion moves a convex
+    /// piece's points farthest at its vertices.
+    #[test]
+    fn no_point_of_a_closing_shape_outruns_its_speed_bounds() {
+        let grippers = revolute_grippers();
+        if grippers.is_empty() {
+            eprintln!("skipped: ../shared/data not found");
+            return;
+        }
+        for gripper in grippers {
+            let shapes = gripper.query_shapes(false);
+            let plan = ClosingPlan::new(&gripper, &shapes).unwrap();
+            let fingers = gripper.fingers().len();
+            let links_at = |finger: usize, t: f64| {
+                let mut closure = vec![0.0; fingers];
+                closure[finger] = t;
+                gripper.link_poses_in_frame(&gripper.joint_values(&closure))
+            };
+            for (finger, movers) in plan.movers.iter().enumerate() {
+                for mover in movers {
+                    let shape = &shapes.shapes()[mover.shape];
+                    let vertices: Vec<Vector3<f64>> = shape
+                        .pieces
+                        .iter()
+                        .flat_map(|(piece_pose, piece)| {
+                            let corners = match (piece.as_convex_polyhedron(), piece.as_cuboid()) {
+                                (Some(polyhedron), _) => polyhedron.points().to_vec(),
+                                (None, Some(cuboid)) => cuboid.to_trimesh().0,
+                                _ => panic!("a convex stand-in or a box"),
+                            };
+                            corners
+                                .into_iter()
+                                .map(|p| from_parry_vector(piece_pose.transform_point(p)))
+                                .collect::<Vec<_>>()
+                        })
+                        .collect();
+                    let placed = |links: &[Pose], vertex: &Vector3<f64>| {
+                        links[shape.link].compose(&shape.origin).transform_point(vertex)
+                    };
+                    for start in 0..10 {
+                        let t = start as f64 / 10.0;
+                        let links = links_at(finger, t);
+                        let speed_there = mover.speed_at(shape, &links);
+                        for step in [0.002, 0.02, 0.1, 0.3].into_iter().filter(|step| t + step <= 1.0) {
+                            let later = links_at(finger, t + step);
+                            let allowed = (mover.speed * step)
+                                .min(speed_there * step + mover.acceleration * step * step / 2.0);
+                            for vertex in &vertices {
+                                let moved = (placed(&later, vertex) - placed(&links, vertex)).norm();
+                                assert!(
+                                    moved <= allowed * (1.0 + 1e-9) + 1e-12,
+                                    "{}: shape {} moved {moved} over {step} from {t}, bounds allow {allowed}",
+                                    gripper.model().name(),
+                                    mover.shape
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
