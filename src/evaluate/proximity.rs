@@ -7,7 +7,11 @@
 //! reach or swept by its motion): a node or triangle is skipped when its box misses the piece's
 //! box in the object frame or in the piece's own frame, so only the few triangles right at the
 //! piece reach the exact convex–triangle query, which stops as soon as the answer is known. A
-//! shape without convex pieces (an exact link mesh) goes to parry's mesh query as it is.
+//! gap is found by walking the tree nearest node first, skipping what lies no nearer than the
+//! smallest gap found so far; a linear cast tries the triangles in the order the moving box
+//! reaches them and stops at the first it cannot reach before the first impact found; contact
+//! manifolds are computed only for the triangles within the contact prediction of a piece's
+//! box. A shape without convex pieces (an exact link mesh) goes to parry's mesh query as it is.
 
 use nalgebra::Vector3;
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
