@@ -7,8 +7,14 @@ gamma = 0.2, nu = 2.38/sqrt(8), subsample n = 1000 redrawn from the chain histor
 burn-in iteration and frozen after it, the proposal covariance of the current state cached.
 Prints both times, both quantile-coverage errors and the ratio.
 
+With --steps N it times N post-burn-in numpy steps instead, on the setting of the
+`cargo bench --bench kameleon` figure "kameleon step, banana R^8, n=1000" (a frozen subsample
+of n points drawn uniformly from [-5, 5]^8, chains of many seeds taken in turn), and prints the
+time per step to compare with it.
+
     pip install numpy
     python3 benches/kameleon_vs_numpy.py [--iterations 40000] [--burn-in 20000] [--seed 0]
+    python3 benches/kameleon_vs_numpy.py --steps 20000 [--subsample 1000]
 """
 
 import argparse
@@ -101,6 +107,28 @@ def kameleon_numpy(iterations, burn_in, subsample_size, seed):
     return samples
 
 
+def post_burn_in_step_seconds(steps, subsample_size, seeds=32):
+    """Seconds per post-burn-in step, over chains of `seeds` seeds taken in turn."""
+    chains = []
+    for seed in range(seeds):
+        rng = np.random.default_rng(seed)
+        subsample = rng.uniform(-5.0, 5.0, size=(subsample_size, D))
+        x = rng.uniform(-5.0, 5.0, size=D)
+        chains.append([rng, subsample, x, log_density(x), proposal(x, subsample)])
+    started = time.perf_counter()
+    for t in range(steps):
+        chain = chains[t % seeds]
+        rng, subsample, x, lp, current = chain
+        delta = current[0] @ rng.standard_normal(D)
+        candidate = x + delta
+        candidate_lp = log_density(candidate)
+        reverse = proposal(candidate, subsample)
+        log_alpha = candidate_lp - lp + log_normal(-delta, reverse) - log_normal(delta, current)
+        if rng.random() < math.exp(min(0.0, log_alpha)):
+            chain[2:] = [candidate, candidate_lp, reverse]
+    return (time.perf_counter() - started) / steps
+
+
 def kameleon_rust(iterations, burn_in, subsample_size, seed):
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     build = ["cargo", "build", "--quiet", "--release", "--example", "banana"]
@@ -120,7 +148,13 @@ def main():
     parser.add_argument("--burn-in", type=int, default=20_000)
     parser.add_argument("--subsample", type=int, default=1000)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--steps", type=int, default=0)
     options = parser.parse_args()
+    if options.steps > 0:
+        seconds = post_burn_in_step_seconds(options.steps, options.subsample)
+        print(f"numpy post-burn-in step, banana d={D}, n={options.subsample}: {seconds * 1e6:.1f} us "
+              f"(numpy {np.__version__}, load average {os.getloadavg()[0]:.2f})")
+        return 0
     rust_seconds, rust_error = kameleon_rust(options.iterations, options.burn_in, options.subsample, options.seed)
     started = time.perf_counter()
     samples = kameleon_numpy(options.iterations, options.burn_in, options.subsample, options.seed)

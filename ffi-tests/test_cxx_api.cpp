@@ -503,7 +503,7 @@ void sampler() {
   int evaluations = 0;
   int fail_at = 0;
   graspmc::SamplerOptions options = graspmc::sampler_options_default();
-  CHECK(options.algorithm == GMC_ALGORITHM_KAMELEON && options.burn_in == 1000);
+  CHECK(options.algorithm == GMC_ALGORITHM_KAMELEON && options.burn_in == 100);
   options.algorithm = GMC_ALGORITHM_RANDOM_WALK;
   options.seed = 21;
   options.burn_in = 500;

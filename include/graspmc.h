@@ -1357,7 +1357,7 @@ typedef struct gmc_sampler_options {
    */
   uint64_t seed;
   /**
-   * Burn-in iterations (default 1000).
+   * Burn-in iterations (default 100).
    */
   size_t burn_in;
   /**

@@ -135,7 +135,7 @@ fn the_chain_finds_many_valid_grasps_and_the_statistics_add_up() {
     // not evaluated again.
     assert_eq!(
         stats.evaluations.total(),
-        demonstrations().len() as u64 + stats.sampler.target_evaluations - 1
+        demonstrations().len() as u64 + stats.sampler.target_evaluations
     );
     assert_eq!(stats.evaluations.failed, 0);
     assert_eq!(stats.valid_demonstrations, 4);
@@ -381,7 +381,7 @@ fn every_evaluation_is_counted_once_and_the_times_add_up() {
         // The chain's start is a demonstration, evaluated once, before the chain.
         assert_eq!(
             counts.total(),
-            demonstrations().len() as u64 + stats.sampler.target_evaluations - 1
+            demonstrations().len() as u64 + stats.sampler.target_evaluations
         );
         assert!(stats.evaluating_time <= stats.elapsed, "{stats:?}");
         assert!(stats.sampler.elapsed <= stats.elapsed, "{stats:?}");

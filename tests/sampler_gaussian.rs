@@ -8,7 +8,7 @@ use std::rc::Rc;
 use graspmc::kernel::GaussianKernel;
 use graspmc::sampler::{
     EuclideanSampler, GaussianRandomWalk, KameleonParams, LocalAlgorithm, Phase, SamplerError, SamplerParams,
-    StepError, TargetError,
+    StepError,
 };
 use graspmc::space::EuclideanSpace;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
@@ -41,7 +41,7 @@ fn random_walk() -> LocalAlgorithm<GaussianKernel, GaussianRandomWalk> {
     LocalAlgorithm::RandomWalk(GaussianRandomWalk::isotropic(3, 1.0).unwrap())
 }
 
-fn sample<T: graspmc::sampler::LogDensity<DVector<f64>>>(
+fn sample<T: graspmc::sampler::LogDensity<DVector<f64>, Error: std::fmt::Debug>>(
     local: LocalAlgorithm<GaussianKernel, GaussianRandomWalk>,
     target: T,
     seed: u64,
@@ -152,7 +152,7 @@ fn a_failing_target_stops_the_run_and_the_chain_goes_on_afterwards() {
     let SamplerError::Step {
         phase: Phase::Sampling,
         iteration: 499,
-        error: StepError::Target(TargetError::InvalidValue(value)),
+        error: StepError::InvalidValue(value),
     } = error
     else {
         panic!("unexpected error {error:?}");

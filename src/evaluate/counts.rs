@@ -83,30 +83,51 @@ impl EvaluationTally {
         evaluator: &dyn GraspEvaluator,
         grasp: &Pose,
     ) -> Result<Option<GraspEvaluation>, EvaluateError> {
-        let started = Instant::now();
-        let evaluation = evaluator.evaluate(grasp).and_then(|evaluation| {
-            if evaluation.quality.is_infinite() {
-                Err(EvaluateError::CallbackInvalid(
-                    "returned an infinite quality".to_owned(),
-                ))
-            } else {
-                Ok(evaluation)
-            }
-        });
-        self.evaluating += started.elapsed();
-        match evaluation {
-            Ok(evaluation) => {
-                self.counts.count(evaluation.status);
-                Ok(Some(evaluation))
-            }
-            Err(EvaluateError::Quality(GwsError::Hull(_))) => {
-                self.counts.unscored += 1;
-                Ok(None)
-            }
-            Err(error) => {
-                self.counts.failed += 1;
-                Err(error)
-            }
+        let (evaluation, evaluating) = evaluate_timed(evaluator, grasp);
+        match &evaluation {
+            Ok(evaluation) => self.record(evaluation.as_ref().map(|e| e.status), evaluating),
+            Err(_) => self.record_failure(evaluating),
         }
+        evaluation
     }
+
+    /// Counts an evaluation that took `evaluating` and gave `status` (`None`: unscored).
+    pub(crate) fn record(&mut self, status: Option<GraspStatus>, evaluating: Duration) {
+        match status {
+            Some(status) => self.counts.count(status),
+            None => self.counts.unscored += 1,
+        }
+        self.evaluating += evaluating;
+    }
+
+    /// Counts an evaluation that failed after `evaluating`.
+    pub(crate) fn record_failure(&mut self, evaluating: Duration) {
+        self.counts.failed += 1;
+        self.evaluating += evaluating;
+    }
+}
+
+/// Evaluates `grasp` with `evaluator` and times the call: `Ok(None)` for a grasp whose contacts
+/// Qhull cannot score (an invalid grasp); an infinite quality is the evaluator's error.
+pub(crate) fn evaluate_timed(
+    evaluator: &dyn GraspEvaluator,
+    grasp: &Pose,
+) -> (Result<Option<GraspEvaluation>, EvaluateError>, Duration) {
+    let started = Instant::now();
+    let evaluation = evaluator.evaluate(grasp).and_then(|evaluation| {
+        if evaluation.quality.is_infinite() {
+            Err(EvaluateError::CallbackInvalid(
+                "returned an infinite quality".to_owned(),
+            ))
+        } else {
+            Ok(evaluation)
+        }
+    });
+    let evaluating = started.elapsed();
+    let evaluation = match evaluation {
+        Ok(evaluation) => Ok(Some(evaluation)),
+        Err(EvaluateError::Quality(GwsError::Hull(_))) => Ok(None),
+        Err(error) => Err(error),
+    };
+    (evaluation, evaluating)
 }

@@ -13,7 +13,7 @@ mod proximity;
 pub use builtin::{BuiltinEvaluator, BuiltinOptions};
 pub use callback::{ContactCallbackEvaluator, QualityCallbackEvaluator};
 pub use counts::EvaluationCounts;
-pub(crate) use counts::EvaluationTally;
+pub(crate) use counts::{EvaluationTally, evaluate_timed};
 pub use demonstration::{
     Demonstration, DemonstrationError, DemonstrationOptions, DemonstrationOutcome, DemonstrationProgress,
     DemonstrationStats, MAX_SURFACE_POINTS, demonstrate, demonstrate_with_progress,

@@ -2,10 +2,11 @@
 //! log-density callback as a [`LogDensity`] target.
 
 use std::ffi::c_void;
+use std::fmt;
 
 use nalgebra::DVector;
 
-use crate::sampler::{LogDensity, TargetError};
+use crate::sampler::LogDensity;
 
 /// `destroy(user_data)`, run exactly once, when this value is dropped.
 ///
@@ -47,8 +48,7 @@ impl Drop for Finalizer {
 pub(crate) type LogDensityFn =
     unsafe extern "C" fn(user_data: *mut c_void, x: *const f64, dim: usize, log_density: *mut f64) -> i32;
 
-/// A log density computed by a C callback; a nonzero return is a [`TargetError::Failed`] with
-/// the code in its message.
+/// A log density computed by a C callback; a nonzero return is a [`CallbackFailed`].
 pub(crate) struct CallbackLogDensity {
     evaluate: LogDensityFn,
     user_data: *mut c_void,
@@ -60,17 +60,28 @@ impl CallbackLogDensity {
     }
 }
 
+/// A log-density callback returned this nonzero code.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct CallbackFailed(pub(crate) i32);
+
+impl fmt::Display for CallbackFailed {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "the log-density callback returned {}", self.0)
+    }
+}
+
 impl LogDensity<DVector<f64>> for CallbackLogDensity {
-    fn log_density(&self, x: &DVector<f64>) -> Result<f64, TargetError> {
+    type Aux = ();
+    type Error = CallbackFailed;
+
+    fn log_density(&self, x: &DVector<f64>) -> Result<(f64, ()), CallbackFailed> {
         let mut value = f64::NAN;
         // SAFETY: the caller's contract: `evaluate` reads `dim` doubles at `x` and writes one
         // double, during the call only.
         let code = unsafe { (self.evaluate)(self.user_data, x.as_ptr(), x.len(), &mut value) };
         if code != 0 {
-            return Err(TargetError::Failed(format!(
-                "the log-density callback returned {code}"
-            )));
+            return Err(CallbackFailed(code));
         }
-        Ok(value)
+        Ok((value, ()))
     }
 }

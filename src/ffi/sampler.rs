@@ -5,7 +5,7 @@ use std::mem::size_of;
 
 use nalgebra::{DMatrix, DVector};
 
-use super::callback::{CallbackLogDensity, Finalizer, LogDensityFn};
+use super::callback::{CallbackFailed, CallbackLogDensity, Finalizer, LogDensityFn};
 use super::error::FfiError;
 use super::gmc_status;
 use super::handle::{self, Exclusive};
@@ -70,7 +70,7 @@ pub struct gmc_sampler_options {
     pub algorithm: u32,
     /// Seed of the chain's generator: equal seeds and options give equal chains (default 0).
     pub seed: u64,
-    /// Burn-in iterations (default 1000).
+    /// Burn-in iterations (default 100).
     pub burn_in: usize,
     /// Kameleon: ν, the scale of the kernel term; random walk: σ, the step size.
     /// `<= 0`: `2.38 / sqrt(dim)` (default 0).
@@ -511,22 +511,16 @@ fn option_error(error: crate::sampler::ParamError) -> FfiError {
     FfiError::invalid_argument(&field, error.reason)
 }
 
-fn ffi_error(error: SamplerError) -> FfiError {
-    match error {
-        SamplerError::InvalidParameter(error) => option_error(error),
-        SamplerError::Step {
-            error: StepError::Target(_),
-            ..
-        } => FfiError {
-            status: gmc_status::CallbackFailed,
-            message: error.to_string(),
+fn ffi_error(error: SamplerError<CallbackFailed>) -> FfiError {
+    let status = match &error {
+        SamplerError::InvalidParameter(error) => return option_error(error.clone()),
+        SamplerError::Step { error, .. } => match error {
+            StepError::Target(_) | StepError::InvalidValue(_) => gmc_status::CallbackFailed,
+            StepError::ProposalCovariance | StepError::DartCovariances => gmc_status::NumericalError,
         },
-        SamplerError::Step {
-            error: StepError::Numerical(_),
-            ..
-        } => FfiError {
-            status: gmc_status::NumericalError,
-            message: error.to_string(),
-        },
+    };
+    FfiError {
+        status,
+        message: error.to_string(),
     }
 }

@@ -9,6 +9,8 @@ use super::kernel_function::checked_width;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GaussianKernel {
     width: f64,
+    /// `1/σ²`.
+    inverse_variance: f64,
 }
 
 impl GaussianKernel {
@@ -17,8 +19,10 @@ impl GaussianKernel {
     /// # Panics
     /// If `width` is not finite and positive.
     pub fn new(width: f64) -> Self {
+        let width = checked_width(width);
         Self {
-            width: checked_width(width),
+            width,
+            inverse_variance: 1.0 / (width * width),
         }
     }
 }
@@ -38,7 +42,7 @@ impl Kernel<DVector<f64>> for GaussianKernel {
     }
 
     fn set_width(&mut self, width: f64) {
-        self.width = checked_width(width);
+        *self = Self::new(width);
     }
 
     #[inline]
@@ -48,8 +52,7 @@ impl Kernel<DVector<f64>> for GaussianKernel {
             *g = b - a;
             distance_squared += *g * *g;
         }
-        let inverse_variance = 1.0 / (self.width * self.width);
-        let factor = (-0.5 * distance_squared * inverse_variance).exp() * inverse_variance;
+        let factor = (-0.5 * distance_squared * self.inverse_variance).exp() * self.inverse_variance;
         gradient.iter_mut().for_each(|g| *g *= factor);
     }
 }

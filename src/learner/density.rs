@@ -1,152 +1,135 @@
 //! The learner's target: `log π(g) = log ε(g)`, the log of the grasp quality, `−∞` for an
-//! invalid grasp; with counts of what the evaluations found.
+//! invalid grasp; each evaluation's verdict travels with it.
 
-use std::cell::Cell;
-use std::sync::{Arc, Mutex, PoisonError};
+use std::fmt;
+use std::sync::Arc;
 use std::time::Duration;
 
-use super::LearnerError;
-use crate::evaluate::{EvaluateError, EvaluationCounts, EvaluationTally, GraspEvaluator, GraspStatus};
+use crate::evaluate::{EvaluateError, EvaluationTally, GraspEvaluator, GraspStatus, evaluate_timed};
 use crate::pose::Pose;
-use crate::sampler::{LogDensity, Phase, TargetError};
+use crate::sampler::{ChainState, LogDensity, StepError};
 
-/// The grasp quality as a log density over poses, with the evaluator's verdicts counted and
-/// the time spent in it measured. A grasp whose contacts Qhull cannot score (a precision
-/// failure) counts as invalid ([`EvaluationCounts::unscored`]); any other evaluator error stops
-/// the run.
+/// The grasp quality as a log density over poses. A grasp whose contacts Qhull cannot score (a
+/// precision failure) is an invalid grasp; any other evaluator error is the target's error,
+/// which stops the run.
 ///
-/// An evaluator error becomes [`TargetError::Failed`] for the sampler; the error itself is
-/// kept for whoever reports the failure.
+/// Each evaluation's [`GraspVerdict`] is the auxiliary value of the chain state it made, and a
+/// failure comes back as a [`FailedEvaluation`]: whoever drives the chain counts them.
+#[derive(Clone)]
 pub struct GraspDensity {
     evaluator: Arc<dyn GraspEvaluator>,
-    tally: Cell<EvaluationTally>,
-    failure: FailureSlot,
-    last: Cell<Option<(Pose, f64)>>,
-    known: Cell<Option<KnownEvaluation>>,
 }
 
-/// An evaluation made before, that the next request for its grasp is answered with.
-#[derive(Clone, Copy)]
-struct KnownEvaluation {
-    grasp: Pose,
-    log_density: f64,
-    quality: f64,
+/// What one evaluation of a grasp found: the auxiliary value of [`GraspDensity`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GraspVerdict {
+    /// The quality ε, exactly as the evaluator gave it (0 for an unscored grasp).
+    pub quality: f64,
+    /// The evaluator's verdict; `None` for a grasp Qhull could not score.
+    pub status: Option<GraspStatus>,
+    /// The time spent inside the evaluator.
+    pub evaluating: Duration,
 }
 
-/// Where a [`GraspDensity`] leaves the evaluator error of its last failed evaluation; shared,
-/// so that the error can be reported after the density moved into a sampler that failed.
-#[derive(Clone, Default)]
-pub(crate) struct FailureSlot(Arc<Mutex<Option<EvaluateError>>>);
+/// An evaluation of [`GraspDensity`] that failed: the evaluator's error, and the time it took.
+#[derive(Debug)]
+pub struct FailedEvaluation {
+    /// The evaluator's error.
+    pub error: EvaluateError,
+    /// The time spent inside the evaluator.
+    pub evaluating: Duration,
+}
 
-impl FailureSlot {
-    fn put(&self, error: EvaluateError) {
-        *self.0.lock().unwrap_or_else(PoisonError::into_inner) = Some(error);
-    }
-
-    fn take(&self) -> Option<EvaluateError> {
-        self.0.lock().unwrap_or_else(PoisonError::into_inner).take()
-    }
-
-    /// The learner error for a failure reported as `error` at `phase` (`None`: drawing the
-    /// sketch) and `iteration`.
-    pub(crate) fn learner_error(
-        &self,
-        error: &TargetError,
-        phase: Option<Phase>,
-        iteration: u64,
-    ) -> LearnerError {
-        let error = self
-            .take()
-            .unwrap_or_else(|| EvaluateError::CallbackInvalid(error.to_string()));
-        LearnerError::Evaluate {
-            phase,
-            iteration,
-            error,
-        }
+impl fmt::Display for FailedEvaluation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.error.fmt(f)
     }
 }
 
 impl GraspDensity {
     /// The density of `evaluator`'s quality.
     pub fn new(evaluator: Arc<dyn GraspEvaluator>) -> Self {
-        Self {
-            evaluator,
-            tally: Cell::new(EvaluationTally::default()),
-            failure: FailureSlot::default(),
-            last: Cell::new(None),
-            known: Cell::new(None),
-        }
+        Self { evaluator }
     }
 
     /// The evaluator.
     pub fn evaluator(&self) -> &Arc<dyn GraspEvaluator> {
         &self.evaluator
     }
-
-    /// What the evaluations so far found.
-    pub fn counts(&self) -> EvaluationCounts {
-        self.tally.get().counts
-    }
-
-    /// The time spent inside the evaluator so far.
-    pub fn evaluating_time(&self) -> Duration {
-        self.tally.get().evaluating
-    }
-
-    /// Answers the next request for the log density of `grasp` with `log_density` (and the
-    /// quality `quality`) instead of evaluating it again: the learner evaluates every
-    /// demonstration before the sampler asks for its start, one of them, and each grasp is
-    /// evaluated once. Only the latest such answer is kept.
-    pub(crate) fn remember(&self, grasp: Pose, log_density: f64, quality: f64) {
-        self.known.set(Some(KnownEvaluation {
-            grasp,
-            log_density,
-            quality,
-        }));
-    }
-
-    /// The quality the last evaluation gave, if it was of `grasp` (bit for bit): the exact ε,
-    /// which `exp(log ε)` may miss by an ulp.
-    pub fn last_quality(&self, grasp: &Pose) -> Option<f64> {
-        self.last
-            .get()
-            .filter(|(pose, _)| pose == grasp)
-            .map(|(_, quality)| quality)
-    }
-
-    /// Where the error of a failed evaluation is left.
-    pub(crate) fn failure(&self) -> &FailureSlot {
-        &self.failure
-    }
 }
 
 impl LogDensity<Pose> for GraspDensity {
-    fn log_density(&self, grasp: &Pose) -> Result<f64, TargetError> {
-        if let Some(known) = self.known.take() {
-            if known.grasp == *grasp {
-                self.last.set(Some((*grasp, known.quality)));
-                return Ok(known.log_density);
-            }
-            self.known.set(Some(known));
-        }
-        let mut tally = self.tally.get();
-        let result = tally.evaluate(self.evaluator.as_ref(), grasp);
-        self.tally.set(tally);
-        match result {
+    type Aux = GraspVerdict;
+    type Error = FailedEvaluation;
+
+    fn log_density(&self, grasp: &Pose) -> Result<(f64, GraspVerdict), FailedEvaluation> {
+        let (evaluation, evaluating) = evaluate_timed(self.evaluator.as_ref(), grasp);
+        match evaluation {
             Ok(Some(evaluation)) => {
-                self.last.set(Some((*grasp, evaluation.quality)));
-                Ok(if evaluation.status == GraspStatus::Valid {
+                let log_density = if evaluation.status == GraspStatus::Valid {
                     evaluation.quality.ln()
                 } else {
                     f64::NEG_INFINITY
-                })
+                };
+                let verdict = GraspVerdict {
+                    quality: evaluation.quality,
+                    status: Some(evaluation.status),
+                    evaluating,
+                };
+                Ok((log_density, verdict))
             }
-            Ok(None) => Ok(f64::NEG_INFINITY),
-            Err(error) => {
-                let reason = error.to_string();
-                self.failure.put(error);
-                Err(TargetError::Failed(reason))
+            Ok(None) => {
+                let verdict = GraspVerdict {
+                    quality: 0.0,
+                    status: None,
+                    evaluating,
+                };
+                Ok((f64::NEG_INFINITY, verdict))
             }
+            Err(error) => Err(FailedEvaluation { error, evaluating }),
+        }
+    }
+}
+
+impl EvaluationTally {
+    /// Counts an evaluation of the learner's target.
+    pub(crate) fn record_verdict(&mut self, verdict: &GraspVerdict) {
+        self.record(verdict.status, verdict.evaluating);
+    }
+
+    /// Counts the evaluation that made `state`, or its failure, and passes it on.
+    pub(crate) fn record_state(
+        &mut self,
+        state: Result<ChainState<Pose, GraspVerdict>, StepError<FailedEvaluation>>,
+    ) -> Result<ChainState<Pose, GraspVerdict>, StepError<FailedEvaluation>> {
+        self.record_step(state, |state| Some(state))
+    }
+
+    /// Counts the evaluation of a step's proposal (found by `proposal` in its outcome), or its
+    /// failure, and passes the outcome on.
+    pub(crate) fn record_step<T>(
+        &mut self,
+        outcome: Result<T, StepError<FailedEvaluation>>,
+        proposal: impl Fn(&T) -> Option<&ChainState<Pose, GraspVerdict>>,
+    ) -> Result<T, StepError<FailedEvaluation>> {
+        match &outcome {
+            Ok(value) => {
+                if let Some(state) = proposal(value) {
+                    self.record_verdict(&state.aux);
+                }
+            }
+            Err(error) => self.record_step_error(error),
+        }
+        outcome
+    }
+
+    /// Counts the failed evaluation behind a step's `error`, if there was one (a quality whose
+    /// log is NaN counts as a failure with no time measured).
+    pub(crate) fn record_step_error(&mut self, error: &StepError<FailedEvaluation>) {
+        match error {
+            StepError::Target(failure) => self.record_failure(failure.evaluating),
+            StepError::InvalidValue(_) => self.record_failure(Duration::ZERO),
+            StepError::ProposalCovariance | StepError::DartCovariances => {}
         }
     }
 }
@@ -180,12 +163,21 @@ mod tests {
     fn an_unscorable_grasp_is_invalid_and_a_failing_evaluator_an_error() {
         let density = GraspDensity::new(Arc::new(Scripted));
         let at = |x: f64| Pose::from_translation(Vector3::new(x, 0.0, 0.0));
-        assert_eq!(density.log_density(&at(0.5)), Ok(0.5f64.ln()));
-        assert_eq!(density.log_density(&at(-1.0)), Ok(f64::NEG_INFINITY));
-        assert_eq!(density.log_density(&at(0.0)), Ok(f64::NEG_INFINITY));
-        let error = density.log_density(&at(2.0)).unwrap_err();
-        assert!(error.to_string().contains("returned 3"), "{error}");
-        let counts = density.counts();
+        let mut tally = EvaluationTally::default();
+        let (log_density, verdict) = density.log_density(&at(0.5)).unwrap();
+        assert_eq!(log_density, 0.5f64.ln());
+        assert_eq!((verdict.quality, verdict.status), (0.5, Some(GraspStatus::Valid)));
+        tally.record_verdict(&verdict);
+        for x in [-1.0, 0.0] {
+            let (log_density, verdict) = density.log_density(&at(x)).unwrap();
+            assert_eq!(log_density, f64::NEG_INFINITY);
+            tally.record_verdict(&verdict);
+        }
+        let failure = density.log_density(&at(2.0)).unwrap_err();
+        assert!(failure.to_string().contains("returned 3"), "{failure}");
+        assert!(matches!(failure.error, EvaluateError::CallbackFailed(3)));
+        tally.record_failure(failure.evaluating);
+        let counts = tally.counts;
         assert_eq!(
             (
                 counts.valid,
@@ -196,12 +188,5 @@ mod tests {
             (1, 1, 1, 1)
         );
         assert_eq!(counts.total(), 4);
-        assert!(matches!(
-            density.failure().learner_error(&error, None, 0),
-            LearnerError::Evaluate {
-                error: EvaluateError::CallbackFailed(3),
-                ..
-            }
-        ));
     }
 }

@@ -2,8 +2,9 @@
 
 use std::fmt;
 
+use super::FailedEvaluation;
 use crate::evaluate::{EvaluateError, EvaluationCounts};
-use crate::sampler::{ParamError, Phase, SamplerError};
+use crate::sampler::{ParamError, Phase, SamplerError, StepError};
 
 /// An error of the [`Learner`](super::Learner) or of drawing a [`RoughSketch`](super::RoughSketch).
 #[derive(Debug)]
@@ -37,7 +38,7 @@ pub enum LearnerError {
         error: EvaluateError,
     },
     /// The sampler failed for another reason (a numerical failure); the learner can be run on.
-    Sampler(SamplerError),
+    Sampler(SamplerError<FailedEvaluation>),
 }
 
 impl fmt::Display for LearnerError {
@@ -75,4 +76,46 @@ pub(crate) fn no_valid_demonstration(evaluations: &EvaluationCounts) -> String {
          valid one",
         evaluations.total()
     )
+}
+
+impl LearnerError {
+    /// The learner error of a step that failed with `error` at `phase` (`None`: drawing the
+    /// sketch) and `iteration`: the evaluator's failures (a failing evaluator, or a quality
+    /// whose log is NaN) become [`LearnerError::Evaluate`], the others [`LearnerError::Sampler`].
+    pub(crate) fn from_step(
+        error: StepError<FailedEvaluation>,
+        phase: Option<Phase>,
+        iteration: u64,
+    ) -> Self {
+        let error = match error {
+            StepError::Target(failure) => failure.error,
+            StepError::InvalidValue(value) => {
+                EvaluateError::CallbackInvalid(format!("gave a quality whose log is {value}"))
+            }
+            numerical => {
+                return LearnerError::Sampler(SamplerError::Step {
+                    phase: phase.unwrap_or(Phase::Start),
+                    iteration,
+                    error: numerical,
+                });
+            }
+        };
+        LearnerError::Evaluate {
+            phase,
+            iteration,
+            error,
+        }
+    }
+
+    /// The learner error of a sampler error.
+    pub(crate) fn from_sampler(error: SamplerError<FailedEvaluation>) -> Self {
+        match error {
+            SamplerError::InvalidParameter(error) => LearnerError::InvalidOption(error),
+            SamplerError::Step {
+                phase,
+                iteration,
+                error,
+            } => Self::from_step(error, Some(phase), iteration),
+        }
+    }
 }

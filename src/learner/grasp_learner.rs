@@ -8,19 +8,18 @@ use std::time::{Duration, Instant};
 
 use nalgebra::{DMatrix, Vector3};
 
-use super::density::FailureSlot;
 use super::grasps::GraspSet;
 use super::sketch::{SketchProgress, check_demonstrations, refuse_all_invalid};
 use super::{
     GraspDensity, LearnedGrasp, LearnerAlgorithm, LearnerError, LearnerOptions, RegionCovariances,
     RoughSketch, WalkSteps, position_hull_area,
 };
-use crate::evaluate::{EvaluationCounts, GraspEvaluator};
+use crate::evaluate::{EvaluationCounts, EvaluationTally, GraspEvaluator};
 use crate::kernel::Kernel;
 use crate::pose::Pose;
 use crate::sampler::{
     ChainState, DartingParams, Iteration, KameleonParams, LocalAlgorithm, Phase, PoseSampler, Sampler,
-    SamplerError, SamplerParams, SamplerStats, StepError, estimate_region_covariances,
+    SamplerError, SamplerParams, SamplerStats, estimate_region_covariances,
 };
 use crate::space::PoseSpace;
 
@@ -67,7 +66,7 @@ pub enum RunEnd {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LearnerStats {
     /// Moves, acceptance counts, target evaluations and time of the chain (the demonstrations'
-    /// evaluations not included; its start, a demonstration, counted as a target evaluation).
+    /// evaluations, its start's included, not counted there).
     pub sampler: SamplerStats,
     /// Verdicts of the demonstrations' evaluations and the chain's.
     pub evaluations: EvaluationCounts,
@@ -108,7 +107,8 @@ pub struct LearnerStats {
 /// the same chain.
 pub struct Learner {
     sampler: PoseSampler<GraspDensity>,
-    failure: FailureSlot,
+    /// The verdicts of the demonstrations' and the chain's evaluations.
+    tally: EvaluationTally,
     burn_in: u64,
     valid_demonstrations: u64,
     sketch: Option<RoughSketch>,
@@ -119,17 +119,12 @@ pub struct Learner {
     grasps: GraspSet,
 }
 
-/// The chain's state with its exact quality: unchanged from `previous` when the chain stayed,
-/// else the quality of the evaluation that brought it there (the last one made).
-fn current_sample(sampler: &PoseSampler<GraspDensity>, previous: Option<ChainSample>) -> ChainSample {
+/// The chain's state with its exact quality.
+fn current_sample(sampler: &PoseSampler<GraspDensity>) -> ChainSample {
     let state = sampler.state();
-    let quality = match previous {
-        Some(previous) if previous.pose == state.point => previous.quality,
-        _ => (sampler.target().last_quality(&state.point)).unwrap_or_else(|| state.log_density.exp()),
-    };
     ChainSample {
         pose: state.point,
-        quality,
+        quality: state.aux.quality,
     }
 }
 
@@ -170,18 +165,13 @@ impl Learner {
         options.check(demonstrations.len())?;
         let local = local_algorithm(options)?;
         let density = GraspDensity::new(Arc::clone(&evaluator));
-        let failure = density.failure().clone();
-        let evaluated = demonstrations
-            .iter()
-            .map(|demonstration| {
-                let state = ChainState::at(*demonstration, &density)?;
-                let quality = density.last_quality(demonstration).unwrap_or(0.0);
-                Ok((state, quality))
-            })
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|error| failure.learner_error(&error, Some(Phase::Start), 0))?;
-        let (states, qualities): (Vec<ChainState<Pose>>, Vec<f64>) = evaluated.into_iter().unzip();
-        refuse_all_invalid(&states, density.counts())?;
+        let mut tally = EvaluationTally::default();
+        let mut states = Vec::with_capacity(demonstrations.len());
+        for demonstration in demonstrations {
+            let state = tally.record_state(ChainState::at(*demonstration, &density));
+            states.push(state.map_err(|error| LearnerError::from_step(error, Some(Phase::Start), 0))?);
+        }
+        refuse_all_invalid(&states, tally.counts)?;
         let best = (0..states.len()).fold(0, |best, index| {
             if states[index].log_density > states[best].log_density {
                 index
@@ -189,8 +179,8 @@ impl Learner {
                 best
             }
         });
-        let start = states[best].point;
-        density.remember(start, states[best].log_density, qualities[best]);
+        let valid_demonstrations = states.iter().filter(|s| s.log_density.is_finite()).count() as u64;
+        let start = states.swap_remove(best);
 
         let (sketch, sketch_drawn) = match (&local, sketch) {
             (LocalAlgorithm::RandomWalk(_), _) => (None, false),
@@ -228,24 +218,18 @@ impl Learner {
             seed: options.seed,
             sketch: sketch.as_ref().map_or_else(Vec::new, |s| s.points().to_vec()),
         };
-        let sampler = Sampler::new(PoseSpace, density, start, params).map_err(|error| match error {
-            SamplerError::InvalidParameter(error) => LearnerError::InvalidOption(error),
-            SamplerError::Step {
-                error: StepError::Target(error),
-                ..
-            } => failure.learner_error(&error, Some(Phase::Start), 0),
-            other => LearnerError::Sampler(other),
-        })?;
+        let sampler =
+            Sampler::from_state(PoseSpace, density, start, params).map_err(LearnerError::from_sampler)?;
         let sketch_elapsed = sketch
             .as_ref()
             .filter(|_| sketch_drawn)
             .map_or(Duration::ZERO, RoughSketch::elapsed);
         Ok(Self {
-            current: current_sample(&sampler, None),
+            current: current_sample(&sampler),
             sampler,
-            failure,
+            tally,
             burn_in: options.burn_in as u64,
-            valid_demonstrations: states.iter().filter(|s| s.log_density.is_finite()).count() as u64,
+            valid_demonstrations,
             sketch,
             sketch_drawn,
             elapsed: started.elapsed().saturating_sub(sketch_elapsed),
@@ -279,8 +263,17 @@ impl Learner {
     ) -> Result<RunEnd, LearnerError> {
         let mut done = 0u64;
         while done < iterations as u64 {
-            let iteration = self.sampler.advance().map_err(|error| self.run_error(error))?;
-            self.current = current_sample(&self.sampler, Some(self.current));
+            let advanced = self.sampler.advance().map_err(|error| {
+                if let SamplerError::Step { error, .. } = &error {
+                    self.tally.record_step_error(error);
+                }
+                LearnerError::from_sampler(error)
+            });
+            let (iteration, info) = advanced?;
+            if let Some(proposal) = info.proposal() {
+                self.tally.record_verdict(&proposal.aux);
+            }
+            self.current = current_sample(&self.sampler);
             if iteration == Iteration::Sample {
                 let sample = self.current;
                 self.grasps
@@ -326,15 +319,14 @@ impl Learner {
 
     /// What the learner did and found so far.
     pub fn stats(&self) -> LearnerStats {
-        let density = self.sampler.target();
         let positions: Vec<Vector3<f64>> = self.grasps().iter().map(|g| *g.pose.position()).collect();
         let kameleon = self.sampler.kameleon();
         let drawn = self.sketch.as_ref().filter(|_| self.sketch_drawn);
         LearnerStats {
             sampler: *self.sampler.stats(),
-            evaluations: density.counts(),
+            evaluations: self.tally.counts,
             elapsed: self.elapsed,
-            evaluating_time: density.evaluating_time(),
+            evaluating_time: self.tally.evaluating,
             valid_demonstrations: self.valid_demonstrations,
             sketch_points: self.sketch.as_ref().map_or(0, |s| s.points().len() as u64),
             sketch_valid: self.sketch.as_ref().map_or(0, |s| s.valid_count() as u64),
@@ -345,17 +337,6 @@ impl Learner {
             grasp_spread: position_hull_area(&positions),
             kernel_width: kameleon.map_or(f64::NAN, |k| k.kernel().width()),
             scale: kameleon.map_or(f64::NAN, |k| k.scale()),
-        }
-    }
-
-    fn run_error(&self, error: SamplerError) -> LearnerError {
-        match error {
-            SamplerError::Step {
-                phase,
-                iteration,
-                error: StepError::Target(error),
-            } => self.failure.learner_error(&error, Some(phase), iteration),
-            other => LearnerError::Sampler(other),
         }
     }
 }

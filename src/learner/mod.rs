@@ -7,7 +7,7 @@ mod sketch;
 mod spread;
 
 pub use crate::evaluate::EvaluationCounts;
-pub use density::GraspDensity;
+pub use density::{FailedEvaluation, GraspDensity, GraspVerdict};
 pub use error::LearnerError;
 pub(crate) use error::no_valid_demonstration;
 pub use grasp_learner::{ChainSample, Learner, LearnerStats, Progress, RunEnd};

@@ -7,8 +7,8 @@ use super::LearnerError;
 use crate::kernel::DualQuaternionKernel;
 use crate::pose::TranslationWeight;
 use crate::sampler::{
-    DEFAULT_DART_PROBABILITY, DEFAULT_DART_RADIUS, DEFAULT_SUBSAMPLE_SIZE, ParamError, PoseRandomWalk,
-    default_scale,
+    DEFAULT_BURN_IN, DEFAULT_DART_PROBABILITY, DEFAULT_DART_RADIUS, DEFAULT_SUBSAMPLE_SIZE, ParamError,
+    PoseRandomWalk, default_scale,
 };
 
 /// The post-burn-in iterations of the paper.
@@ -178,7 +178,7 @@ pub struct LearnerOptions {
     pub kernel_length_unit: f64,
     /// The kernel width `ℓ`, or `None`: the median heuristic over the subsample.
     pub kernel_width: Option<f64>,
-    /// Burn-in iterations (the paper's 100).
+    /// Burn-in iterations ([`DEFAULT_BURN_IN`], the paper's 100).
     pub burn_in: usize,
     /// `n`, the Kameleon subsample size (the paper's 100).
     pub subsample_size: usize,
@@ -213,7 +213,7 @@ impl Default for LearnerOptions {
             translation_weight: TranslationWeight::default().weight,
             kernel_length_unit: TranslationWeight::default().length_unit,
             kernel_width: None,
-            burn_in: 100,
+            burn_in: DEFAULT_BURN_IN,
             subsample_size: DEFAULT_SUBSAMPLE_SIZE,
             scale: default_scale(6),
             learn_scale: true,

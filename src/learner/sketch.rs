@@ -10,10 +10,11 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::grasps::pose_key;
-use super::{Bias, GraspDensity, LearnerError, SketchOptions, WalkSteps};
+use super::{Bias, GraspDensity, GraspVerdict, LearnerError, SketchOptions, WalkSteps};
+use crate::evaluate::EvaluationTally;
 use crate::evaluate::{EvaluationCounts, GraspEvaluator};
 use crate::pose::Pose;
-use crate::sampler::{ChainState, TargetError, random_walk};
+use crate::sampler::{ChainState, random_walk};
 use crate::space::{PoseSpace, StateSpace};
 
 /// The points the Kameleon subsample is first drawn from, with what it took to find them.
@@ -84,13 +85,17 @@ impl RoughSketch {
         check_demonstrations(demonstrations)?;
         let walk = options.steps.walk()?;
         let density = GraspDensity::new(evaluator);
-        let failed = |error: TargetError| density.failure().learner_error(&error, None, 0);
-        let mut chains = demonstrations
-            .iter()
-            .map(|demonstration| random_walk::init(*demonstration, &density))
-            .collect::<Result<Vec<ChainState<Pose>>, _>>()
-            .map_err(failed)?;
-        refuse_all_invalid(&chains, density.counts())?;
+        let mut tally = EvaluationTally::default();
+        let mut chains = Vec::with_capacity(demonstrations.len());
+        for demonstration in demonstrations {
+            let state = random_walk::init(*demonstration, &density);
+            chains.push(
+                tally
+                    .record_state(state)
+                    .map_err(|error| LearnerError::from_step(error, None, 0))?,
+            );
+        }
+        refuse_all_invalid(&chains, tally.counts)?;
 
         let wanted_valid = if options.bias == Bias::Strong {
             options.strong_valid
@@ -106,15 +111,18 @@ impl RoughSketch {
         let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
         let mut turn = 0;
         while (valid.len() < wanted_valid || invalid.len() < wanted_invalid)
-            && (density.counts().total() as usize) < options.max_evaluations
+            && (tally.counts.total() as usize) < options.max_evaluations
         {
             let chain = &mut chains[turn % demonstrations.len()];
             turn += 1;
-            let (next, info) = random_walk::step(&walk, &mut rng, chain, &density).map_err(failed)?;
+            let stepped = random_walk::step(&walk, &mut rng, chain, &density);
+            let (next, info) = tally
+                .record_step(stepped, |step| step.1.proposal.as_ref())
+                .map_err(|error| LearnerError::from_step(error, None, 0))?;
             *chain = next;
-            let proposal = info
-                .proposal
-                .expect("a random-walk step always evaluates its proposal");
+            let Some(proposal) = info.proposal else {
+                continue;
+            };
             if proposal.log_density.is_finite() {
                 if seen_valid.insert(pose_key(&proposal.point)) {
                     if valid.len() < wanted_valid {
@@ -128,12 +136,12 @@ impl RoughSketch {
             let report = SketchProgress {
                 points: valid.len() + invalid.len(),
                 size: options.size,
-                evaluations: density.counts().total(),
+                evaluations: tally.counts.total(),
                 max_evaluations: options.max_evaluations,
             };
             if progress(&report).is_break() {
                 return Err(LearnerError::Cancelled {
-                    evaluations: density.counts(),
+                    evaluations: tally.counts,
                 });
             }
         }
@@ -148,9 +156,9 @@ impl RoughSketch {
             points: valid,
             valid: valid_count,
             walk_valid,
-            evaluations: density.counts(),
+            evaluations: tally.counts,
             elapsed: started.elapsed(),
-            evaluating: density.evaluating_time(),
+            evaluating: tally.evaluating,
         })
     }
 
@@ -205,7 +213,7 @@ impl RoughSketch {
 /// Refuses demonstrations that are all invalid grasps (`states`, evaluated with the verdicts
 /// `evaluations`): a chain cannot start from them.
 pub(crate) fn refuse_all_invalid(
-    states: &[ChainState<Pose>],
+    states: &[ChainState<Pose, GraspVerdict>],
     evaluations: EvaluationCounts,
 ) -> Result<(), LearnerError> {
     if states.iter().any(|state| state.log_density.is_finite()) {

@@ -6,7 +6,8 @@ use rand::{Rng, RngExt};
 
 use super::centred_gaussian::CentredGaussian;
 use super::chain_state::metropolis_accept;
-use super::{ChainState, LogDensity, ParamError, TargetError};
+use super::target::{AuxOf, ErrorOf};
+use super::{ChainState, LogDensity, ParamError, StepError};
 use crate::space::{StateSpace, Tangent};
 
 /// A jump region `E_i = {x : ξᵀ Σ_i⁻¹ ξ ≤ ω²}` around a mode `μ_i`, `ξ` the chart coordinates
@@ -25,6 +26,12 @@ impl<P> DartRegion<P> {
             mode,
             shape: CentredGaussian::checked(covariance, "dart_covariances")?,
         })
+    }
+
+    /// The region around `mode` with the shape of `shape`, a covariance known to be positive
+    /// definite (an estimate).
+    pub(crate) fn with_shape(mode: P, shape: CentredGaussian) -> Self {
+        Self { mode, shape }
     }
 
     /// The mode `μ_i`.
@@ -57,22 +64,23 @@ pub struct Membership {
 
 /// What one dart did.
 #[derive(Clone, Debug, PartialEq)]
-pub struct DartInfo<P> {
+pub struct DartInfo<P, A = ()> {
     /// `n(x)`, the number of regions containing the current state; 0 makes the dart a
     /// rejected move.
     pub regions_containing: usize,
     /// The source region `i` and the target region `j`, when a dart was thrown.
     pub regions: Option<(usize, usize)>,
     /// `x' = μ_j ⊕ A_j A_i⁻¹ ξ` with its log density, when it was evaluated.
-    pub proposal: Option<ChainState<P>>,
+    pub proposal: Option<ChainState<P, A>>,
     /// `min{1, n(x) π(x') J(x') / (n(x') π(x) J(x))}`, 0 when no dart was thrown.
     pub acceptance_probability: f64,
     /// Whether the chain moved to `x'`.
     pub accepted: bool,
 }
 
-/// The state after a dart, and what the dart did.
-pub type DartStep<P> = (ChainState<P>, DartInfo<P>);
+/// The outcome of a dart with target `T`: the state after it and what it did, or the error.
+pub type DartStep<P, T> =
+    Result<(ChainState<P, AuxOf<P, T>>, DartInfo<P, AuxOf<P, T>>), StepError<ErrorOf<P, T>>>;
 
 /// The darting move over a fixed set of regions with radius `ω`.
 ///
@@ -109,6 +117,12 @@ impl<S: StateSpace> Darting<S> {
                 ),
             ));
         }
+        Ok(Self::with_regions(space, regions, radius))
+    }
+
+    /// Darting between `regions` known to be nonempty, of the space's dimension, with a finite
+    /// positive radius.
+    pub(crate) fn with_regions(space: S, regions: Vec<DartRegion<S::Point>>, radius: f64) -> Self {
         let largest = regions
             .iter()
             .map(DartRegion::log_volume)
@@ -122,12 +136,12 @@ impl<S: StateSpace> Darting<S> {
                 Some(*sum)
             })
             .collect();
-        Ok(Self {
+        Self {
             space,
             regions,
             radius,
             cumulative_volume,
-        })
+        }
     }
 
     /// The regions.
@@ -162,9 +176,9 @@ impl<S: StateSpace> Darting<S> {
     pub fn step<R, T>(
         &self,
         rng: &mut R,
-        state: &ChainState<S::Point>,
+        state: &ChainState<S::Point, T::Aux>,
         target: &T,
-    ) -> Result<DartStep<S::Point>, TargetError>
+    ) -> DartStep<S::Point, T>
     where
         R: Rng + ?Sized,
         T: LogDensity<S::Point> + ?Sized,
@@ -247,6 +261,7 @@ mod tests {
         let state = ChainState {
             point: point(&[5.0, 5.0]),
             log_density: 0.0,
+            aux: (),
         };
         let mut rng = ChaCha8Rng::seed_from_u64(701);
         let target = |_: &DVector<f64>| -> f64 { panic!("no target evaluation for n(x) = 0") };

@@ -2,8 +2,6 @@
 
 use std::fmt;
 
-use super::TargetError;
-
 /// A parameter out of its domain; `parameter` names it as the C options do where they have it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParamError {
@@ -32,30 +30,39 @@ impl std::error::Error for ParamError {}
 
 /// Why one step could not be completed; the state before the step is kept.
 #[derive(Clone, Debug, PartialEq)]
-pub enum StepError {
-    /// The target failed.
-    Target(TargetError),
-    /// A numerical failure, such as a proposal covariance that is not positive definite at the
-    /// current state or dart covariances that could not be estimated.
-    Numerical(String),
+pub enum StepError<E> {
+    /// The target failed with its own error.
+    Target(E),
+    /// The target returned this value, NaN or `+∞`, which is no log density.
+    InvalidValue(f64),
+    /// The Kameleon proposal covariance `R(x)` at the current state is not positive definite
+    /// (only possible for extreme `γ` against `ν`).
+    ProposalCovariance,
+    /// The dart covariances could not be estimated in burn-in: the chain hardly moved in its
+    /// first half.
+    DartCovariances,
 }
 
-impl From<TargetError> for StepError {
-    fn from(error: TargetError) -> Self {
-        StepError::Target(error)
-    }
-}
-
-impl fmt::Display for StepError {
+impl<E: fmt::Display> fmt::Display for StepError<E> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             StepError::Target(error) => write!(f, "the target failed: {error}"),
-            StepError::Numerical(reason) => f.write_str(reason),
+            StepError::InvalidValue(value) => write!(
+                f,
+                "the target failed: the log density is {value}, which is neither finite nor -inf"
+            ),
+            StepError::ProposalCovariance => f.write_str(
+                "the Kameleon proposal covariance R(x) at the current state is not positive definite",
+            ),
+            StepError::DartCovariances => f.write_str(
+                "the dart covariances could not be estimated: the chain hardly moved in the first half \
+                 of burn-in (give dart covariances, or a longer burn-in)",
+            ),
         }
     }
 }
 
-impl std::error::Error for StepError {}
+impl<E: fmt::Debug + fmt::Display> std::error::Error for StepError<E> {}
 
 /// Where in a chain's life something happened.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -68,9 +75,9 @@ pub enum Phase {
     Sampling,
 }
 
-/// An error of the [`Sampler`](super::Sampler) driver.
+/// An error of the [`Sampler`](super::Sampler) driver; `E` is the target's error.
 #[derive(Clone, Debug, PartialEq)]
-pub enum SamplerError {
+pub enum SamplerError<E> {
     /// A parameter was out of its domain; nothing was run.
     InvalidParameter(ParamError),
     /// A step failed; the chain keeps the state and the samples it had before that iteration,
@@ -81,17 +88,17 @@ pub enum SamplerError {
         /// The failing iteration, counted from 1 within its phase (0 for [`Phase::Start`]).
         iteration: u64,
         /// What failed.
-        error: StepError,
+        error: StepError<E>,
     },
 }
 
-impl From<ParamError> for SamplerError {
+impl<E> From<ParamError> for SamplerError<E> {
     fn from(error: ParamError) -> Self {
         SamplerError::InvalidParameter(error)
     }
 }
 
-impl fmt::Display for SamplerError {
+impl<E: fmt::Display> fmt::Display for SamplerError<E> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             SamplerError::InvalidParameter(error) => error.fmt(f),
@@ -108,4 +115,4 @@ impl fmt::Display for SamplerError {
     }
 }
 
-impl std::error::Error for SamplerError {}
+impl<E: fmt::Debug + fmt::Display> std::error::Error for SamplerError<E> {}

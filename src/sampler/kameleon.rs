@@ -1,14 +1,13 @@
 //! MCMC Kameleon (kernel adaptive Metropolis–Hastings, Sejdinovic et al. 2014) on the chart of
 //! a state space, with the exact proposal ratio of DESIGN §4.
 
-use std::sync::atomic::{AtomicU64, Ordering};
-
 use nalgebra::{DMatrix, DMatrixView, DVector};
 use rand::Rng;
 
 use super::centred_gaussian::CentredGaussian;
 use super::chain_state::metropolis_accept;
-use super::{ChainState, LocalStepInfo, LogDensity, ParamError, StepError, TargetError};
+use super::target::{AuxOf, ErrorOf};
+use super::{ChainState, LocalStepInfo, LogDensity, ParamError, StepError};
 use crate::kernel::Kernel;
 use crate::space::StateSpace;
 
@@ -23,7 +22,8 @@ pub fn default_scale(dimension: usize) -> f64 {
     2.38 / (dimension.max(1) as f64).sqrt()
 }
 
-/// How MCMC Kameleon is set up; the [`Sampler`](super::Sampler) applies it.
+/// How MCMC Kameleon is set up and adapted; the burn-in [`Adaptation`](super::Adaptation)
+/// applies it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct KameleonParams {
     /// `γ`, one standard deviation per chart coordinate: `R(x)` has `diag(γ²)` added, which
@@ -69,14 +69,6 @@ impl KameleonParams {
     }
 }
 
-/// Every change of a [`Kameleon`]'s subsample, scale or kernel takes a fresh number from here,
-/// so a cached `R(x)` is never used with the wrong ones, whichever sampler made it.
-static NEXT_GENERATION: AtomicU64 = AtomicU64::new(1);
-
-fn next_generation() -> u64 {
-    NEXT_GENERATION.fetch_add(1, Ordering::Relaxed)
-}
-
 /// The MCMC Kameleon proposal on a state space: `δ ~ N(0, R(x))`, `x* = x ⊕ δ`, with
 /// `R(x) = diag(γ²) + ν² S² MᵀHM S²`, row `i` of `M` being `2 ∇_δ k(x ⊕ δ, z_i)|₀`,
 /// `H = I − 11ᵀ/n` and `S` the units in which the kernel measures the chart coordinates
@@ -86,43 +78,36 @@ fn next_generation() -> u64 {
 /// is exactly `−δ` and the chart's reference-measure densities cancel, so
 /// `log α = log π(x*) − log π(x) + log N(−δ; 0, R(x*)) − log N(δ; 0, R(x))`.
 ///
-/// [`Kameleon::step`] takes `&self`: while the subsample is fixed it is a true MH kernel. The
-/// driver changes the subsample, `ν` and the kernel width during burn-in only.
+/// These are the kernel's parameters; [`Kameleon::step`] takes them by reference and is a true
+/// MH kernel while they stay fixed. A [`KameleonState`] caches `R(x)` at its point for the
+/// parameters that made it ([`Kameleon::init`] or [`Kameleon::step`]): after changing the
+/// subsample, `ν` or the kernel width (the burn-in adaptation does), make the state again with
+/// [`Kameleon::init`].
 #[derive(Clone, Debug)]
 pub struct Kameleon<S: StateSpace, K> {
     space: S,
     kernel: K,
+    /// `S²`, the squared units of the kernel's chart coordinates (which its width leaves alone).
+    unit_squares: Vec<f64>,
+    /// Whether some unit is not 1.
+    scaled: bool,
     noise_variances: DVector<f64>,
     scale: f64,
     subsample: Vec<S::Point>,
-    generation: u64,
 }
 
-/// The state after a Kameleon step, and what the step did.
-pub type KameleonStep<P> = (KameleonState<P>, LocalStepInfo<P>);
+/// The outcome of a Kameleon step with target `T`: the state after it and what it did, or the
+/// error.
+pub type KameleonStep<P, T> =
+    Result<(KameleonState<P, AuxOf<P, T>>, LocalStepInfo<P, AuxOf<P, T>>), StepError<ErrorOf<P, T>>>;
 
-/// A Kameleon chain's state: the chain and, cached, the proposal `N(0, R(x))` at its point.
+/// A Kameleon chain's state: the chain and, once a step computed it, the proposal
+/// `N(0, R(x))` at its point.
 #[derive(Clone, Debug)]
-pub struct KameleonState<P> {
-    /// The point and its log density.
-    pub chain: ChainState<P>,
-    proposal: Option<CachedProposal>,
-}
-
-#[derive(Clone, Debug)]
-struct CachedProposal {
-    generation: u64,
-    gaussian: CentredGaussian,
-}
-
-impl<P> KameleonState<P> {
-    /// A state with nothing cached (`R(x)` is computed at the next step).
-    pub fn new(chain: ChainState<P>) -> Self {
-        Self {
-            chain,
-            proposal: None,
-        }
-    }
+pub struct KameleonState<P, A = ()> {
+    /// The point, its log density and auxiliary value.
+    pub chain: ChainState<P, A>,
+    proposal: Option<CentredGaussian>,
 }
 
 impl<S: StateSpace, K: Kernel<S::Point>> Kameleon<S, K> {
@@ -147,13 +132,18 @@ impl<S: StateSpace, K: Kernel<S::Point>> Kameleon<S, K> {
             ));
         }
         check_scale(scale)?;
+        let unit_squares: Vec<f64> = (0..space.dimension())
+            .map(|j| kernel.chart_unit(j).powi(2))
+            .collect();
+        let scaled = unit_squares.iter().any(|s| *s != 1.0);
         Ok(Self {
             space,
             kernel,
+            unit_squares,
+            scaled,
             noise_variances: noise.map(|g| g * g),
             scale,
             subsample: Vec::new(),
-            generation: next_generation(),
         })
     }
 
@@ -180,7 +170,6 @@ impl<S: StateSpace, K: Kernel<S::Point>> Kameleon<S, K> {
     /// Replaces the subsample `z`.
     pub fn set_subsample(&mut self, subsample: Vec<S::Point>) {
         self.subsample = subsample;
-        self.generation = next_generation();
     }
 
     /// Sets `ν`.
@@ -192,7 +181,6 @@ impl<S: StateSpace, K: Kernel<S::Point>> Kameleon<S, K> {
             panic!("{error}");
         }
         self.scale = scale;
-        self.generation = next_generation();
     }
 
     /// Sets the kernel's width.
@@ -201,100 +189,103 @@ impl<S: StateSpace, K: Kernel<S::Point>> Kameleon<S, K> {
     /// If `width` is not finite and positive.
     pub fn set_kernel_width(&mut self, width: f64) {
         self.kernel.set_width(width);
-        self.generation = next_generation();
     }
 
     /// `R(x) = diag(γ²) + ν² S² MᵀHM S²`, with `MᵀHM` the Gram matrix of the column-centred `M`
     /// (`O(n d²)`) and `S` the kernel's [`chart_unit`](Kernel::chart_unit)s (the identity for
-    /// the Gaussian kernel: then this is DESIGN §4's `diag(γ²) + ν² MᵀHM` exactly).
+    /// the Gaussian kernel: then this is `diag(γ²) + ν² MᵀHM` exactly).
     pub fn proposal_covariance(&self, x: &S::Point) -> DMatrix<f64> {
         let dimension = self.space.dimension();
         let count = self.subsample.len();
-        // The gradients row by row (`rows[i * d + j]`), times the squared units S² of the
-        // kernel's coordinates, and their column sums.
-        let unit_squares: Vec<f64> = (0..dimension)
-            .map(|j| self.kernel.chart_unit(j).powi(2))
-            .collect();
-        let scaled = unit_squares.iter().any(|s| *s != 1.0);
+        // The rows g_i of S²∇k, less the first one, c = g_1: with s = Σ (g_i − c), the centred
+        // Gram matrix is Σ (g_i − ḡ)(g_i − ḡ)ᵀ = Σ (g_i − c)(g_i − c)ᵀ − s sᵀ/n, exactly, and the
+        // shift keeps the subtraction as well conditioned as the centring itself. One pass over
+        // the subsample then, and a GEMM on its buffer.
         let mut rows = vec![0.0; count * dimension];
+        let mut shift = vec![0.0; dimension];
         let mut sums = vec![0.0; dimension];
-        if count > 0 {
-            for (row, z) in rows.chunks_exact_mut(dimension).zip(&self.subsample) {
-                self.kernel.gradient(x, z, row);
-                if scaled {
-                    row.iter_mut().zip(&unit_squares).for_each(|(v, s)| *v *= s);
-                }
-                sums.iter_mut().zip(row.iter()).for_each(|(sum, v)| *sum += v);
+        for (i, (row, z)) in rows.chunks_exact_mut(dimension).zip(&self.subsample).enumerate() {
+            self.kernel.gradient(x, z, row);
+            if self.scaled {
+                row.iter_mut().zip(&self.unit_squares).for_each(|(v, s)| *v *= s);
             }
-            let means: Vec<f64> = sums.iter().map(|sum| sum / count as f64).collect();
-            for row in rows.chunks_exact_mut(dimension) {
-                row.iter_mut().zip(&means).for_each(|(v, mean)| *v -= mean);
+            if i == 0 {
+                shift.copy_from_slice(row);
             }
+            row.iter_mut()
+                .zip(&shift)
+                .zip(sums.iter_mut())
+                .for_each(|((v, c), sum)| {
+                    *v -= c;
+                    *sum += *v;
+                });
         }
-        // M = 2 · gradients, so ν² S²MᵀHMS² = 4ν² GᵀG for the scaled centred gradients G. The
+        // M = 2 · gradients, so ν² S²MᵀHMS² = 4ν² GᵀHG for the scaled gradients G. The
         // row-major buffer is Gᵀ column-major; the product is a GEMM that nalgebra hands to
-        // matrixmultiply, which picks AVX/FMA kernels at run time.
+        // matrixmultiply.
         let transposed = DMatrixView::from_slice(&rows, dimension, count);
-        let centred = DMatrixView::from_slice_with_strides(&rows, count, dimension, dimension, 1);
+        let shifted = DMatrixView::from_slice_with_strides(&rows, count, dimension, dimension, 1);
         let mut covariance = DMatrix::zeros(dimension, dimension);
-        covariance.gemm(4.0 * self.scale * self.scale, &transposed, &centred, 0.0);
+        let kernel_scale = 4.0 * self.scale * self.scale;
+        covariance.gemm(kernel_scale, &transposed, &shifted, 0.0);
+        let correction = kernel_scale / count.max(1) as f64;
         for a in 0..dimension {
-            for b in 0..a {
-                covariance[(b, a)] = covariance[(a, b)];
+            for b in a..dimension {
+                let entry = covariance[(b, a)] - correction * sums[a] * sums[b];
+                covariance[(b, a)] = entry;
+                covariance[(a, b)] = entry;
             }
             covariance[(a, a)] += self.noise_variances[a];
         }
         covariance
     }
 
-    /// The state at `point`: evaluates the target there.
-    pub fn init<T: LogDensity<S::Point> + ?Sized>(
-        &self,
-        point: S::Point,
-        target: &T,
-    ) -> Result<KameleonState<S::Point>, TargetError> {
-        Ok(KameleonState::new(ChainState::at(point, target)?))
+    /// The state at `chain` (an evaluated point); its `R(x)` is computed by the first step.
+    pub fn init<A>(&self, chain: ChainState<S::Point, A>) -> KameleonState<S::Point, A> {
+        KameleonState {
+            chain,
+            proposal: None,
+        }
     }
 
-    /// One Kameleon MH step from `state`.
+    /// One Kameleon MH step from `state`, which these parameters made.
     ///
-    /// Fails with [`StepError::Numerical`] when `R(x)` at the current point cannot be factored
-    /// (only possible for extreme `γ` against `ν`), and with [`StepError::Target`] when the
-    /// target fails; the chain then stays at `state`. A proposal `x*` outside the support, or
-    /// whose `R(x*)` cannot be factored, is rejected: the chain then targets π restricted to
-    /// where `R` is positive definite numerically, which is everywhere for sane parameters.
+    /// Fails with [`StepError::ProposalCovariance`] when `R(x)` at the current point cannot be
+    /// factored (only possible for extreme `γ` against `ν`), and with the target's error; the
+    /// chain then stays at `state`. A proposal `x*`
+    /// outside the support, or whose `R(x*)` cannot be factored, is rejected: the chain then
+    /// targets π restricted to where `R` is positive definite numerically, which is everywhere
+    /// for sane parameters.
     pub fn step<R, T>(
         &self,
         rng: &mut R,
-        state: &KameleonState<S::Point>,
+        state: &KameleonState<S::Point, T::Aux>,
         target: &T,
-    ) -> Result<KameleonStep<S::Point>, StepError>
+    ) -> KameleonStep<S::Point, T>
     where
         R: Rng + ?Sized,
         T: LogDensity<S::Point> + ?Sized,
     {
+        let computed;
         let forward = match &state.proposal {
-            Some(cached) if cached.generation == self.generation => cached.gaussian.clone(),
-            _ => self.gaussian_at(&state.chain.point).ok_or_else(|| {
-                StepError::Numerical(
-                    "the Kameleon proposal covariance R(x) at the current state is not positive definite"
-                        .to_owned(),
-                )
-            })?,
+            Some(cached) => cached,
+            None => {
+                computed = self
+                    .gaussian_at(&state.chain.point)
+                    .ok_or(StepError::ProposalCovariance)?;
+                &computed
+            }
         };
         let delta = forward.sample(rng);
-        let stay = |forward: CentredGaussian, info| {
+        let stay = |info| {
             let kept = KameleonState {
                 chain: state.chain.clone(),
-                proposal: Some(CachedProposal {
-                    generation: self.generation,
-                    gaussian: forward,
-                }),
+                proposal: Some(forward.clone()),
             };
             (kept, info)
         };
         if !self.space.in_chart_domain(&delta) {
-            return Ok(stay(forward, LocalStepInfo::outside_chart()));
+            return Ok(stay(LocalStepInfo::outside_chart()));
         }
         let candidate = ChainState::at(self.space.retract(&state.chain.point, &delta), target)?;
         let rejected = |candidate| LocalStepInfo {
@@ -303,10 +294,10 @@ impl<S: StateSpace, K: Kernel<S::Point>> Kameleon<S, K> {
             accepted: false,
         };
         if candidate.log_density == f64::NEG_INFINITY {
-            return Ok(stay(forward, rejected(candidate)));
+            return Ok(stay(rejected(candidate)));
         }
         let Some(reverse) = self.gaussian_at(&candidate.point) else {
-            return Ok(stay(forward, rejected(candidate)));
+            return Ok(stay(rejected(candidate)));
         };
         let log_ratio = candidate.log_density - state.chain.log_density + reverse.log_density(&-&delta)
             - forward.log_density(&delta);
@@ -319,14 +310,11 @@ impl<S: StateSpace, K: Kernel<S::Point>> Kameleon<S, K> {
         if accepted {
             let moved = KameleonState {
                 chain: candidate,
-                proposal: Some(CachedProposal {
-                    generation: self.generation,
-                    gaussian: reverse,
-                }),
+                proposal: Some(reverse),
             };
             Ok((moved, info))
         } else {
-            Ok(stay(forward, info))
+            Ok(stay(info))
         }
     }
 
@@ -440,7 +428,7 @@ mod tests {
     fn the_acceptance_probability_is_the_exact_kameleon_ratio() {
         let kameleon = kameleon();
         let target = |x: &DVector<f64>| -0.5 * (x[0] * x[0] + 4.0 * x[1] * x[1]);
-        let state = kameleon.init(point(&[0.2, 0.4]), &target).unwrap();
+        let state = kameleon.init(ChainState::at(point(&[0.2, 0.4]), &target).unwrap());
         let mut rng = ChaCha8Rng::seed_from_u64(601);
         let mut replay = rng.clone();
         let (_, info) = kameleon.step(&mut rng, &state, &target).unwrap();
@@ -459,22 +447,20 @@ mod tests {
     }
 
     #[test]
-    fn changing_the_subsample_invalidates_the_cached_covariance() {
+    fn a_step_caches_the_proposal_of_the_parameters_that_made_the_state() {
         let mut kameleon = kameleon();
         let target = |x: &DVector<f64>| -0.5 * x.norm_squared();
         let mut rng = ChaCha8Rng::seed_from_u64(602);
-        let state = kameleon.init(point(&[0.0, 0.0]), &target).unwrap();
-        let (state, _) = kameleon.step(&mut rng, &state, &target).unwrap();
-        let cached = state.proposal.as_ref().unwrap().gaussian.factor().clone();
+        let start = kameleon.init(ChainState::at(point(&[0.0, 0.0]), &target).unwrap());
+        let (state, _) = kameleon.step(&mut rng, &start, &target).unwrap();
+        let expected = CentredGaussian::new(kameleon.proposal_covariance(&state.chain.point)).unwrap();
+        assert_eq!(state.proposal.as_ref(), Some(&expected));
+        // New parameters: the state made again computes R(x) afresh, which differs.
         kameleon.set_subsample(vec![point(&[0.0, 0.0]), point(&[3.0, 0.0])]);
-        let mut a = rng.clone();
-        let mut b = rng.clone();
-        let (_, after_change) = kameleon.step(&mut a, &state, &target).unwrap();
-        let fresh = KameleonState::new(state.chain.clone());
-        let (_, recomputed) = kameleon.step(&mut b, &fresh, &target).unwrap();
-        assert_eq!(after_change, recomputed);
+        let made_again = kameleon.init(state.chain.clone());
+        assert!(made_again.proposal.is_none());
         let current = CentredGaussian::new(kameleon.proposal_covariance(&state.chain.point)).unwrap();
-        assert!((current.factor() - cached).amax() > 1e-6);
+        assert!((current.factor() - expected.factor()).amax() > 1e-6);
     }
 
     #[test]

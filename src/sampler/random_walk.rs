@@ -1,5 +1,5 @@
-//! Random-walk Metropolis–Hastings (the baseline), its proposals on R^d and on poses, and the
-//! rough sketch: every random-walk proposal, accepted or not.
+//! Random-walk Metropolis–Hastings (the baseline) as `init` and `step`, and its proposals on
+//! R^d and on poses.
 
 use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector3};
 use rand::Rng;
@@ -7,7 +7,8 @@ use rand::distr::Distribution;
 
 use super::centred_gaussian::CentredGaussian;
 use super::chain_state::metropolis_accept;
-use super::{ChainState, LocalStepInfo, LogDensity, ParamError, TargetError, VonMisesFisher};
+use super::target::{AuxOf, ErrorOf};
+use super::{ChainState, LocalStepInfo, LogDensity, ParamError, StepError, VonMisesFisher};
 use crate::pose::Pose;
 
 /// A proposal `x* ~ Q(x, ·)` with `Q(x, x*) = Q(x*, x)`, so that the MH ratio is `π(x*)/π(x)`.
@@ -87,19 +88,28 @@ impl SymmetricProposal<Pose> for PoseRandomWalk {
 }
 
 /// The state of a chain at `point`: evaluates the target there.
-pub fn init<P, T: LogDensity<P> + ?Sized>(point: P, target: &T) -> Result<ChainState<P>, TargetError> {
+pub fn init<P, T: LogDensity<P> + ?Sized>(
+    point: P,
+    target: &T,
+) -> Result<ChainState<P, T::Aux>, StepError<T::Error>> {
     ChainState::at(point, target)
 }
 
-/// One random-walk MH step: propose, evaluate, accept with probability `min(1, π(x*)/π(x))`.
+/// The outcome of a random-walk step with target `T`: the state after it and what it did, or
+/// the error.
+pub type RandomWalkStep<P, T> =
+    Result<(ChainState<P, AuxOf<P, T>>, LocalStepInfo<P, AuxOf<P, T>>), StepError<ErrorOf<P, T>>>;
+
+/// One random-walk MH step with `proposal`: propose, evaluate, accept with probability
+/// `min(1, π(x*)/π(x))`.
 ///
 /// On a target error the chain stays at `state` (the caller keeps it).
 pub fn step<P, Q, T, R>(
     proposal: &Q,
     rng: &mut R,
-    state: &ChainState<P>,
+    state: &ChainState<P, T::Aux>,
     target: &T,
-) -> Result<(ChainState<P>, LocalStepInfo<P>), TargetError>
+) -> RandomWalkStep<P, T>
 where
     P: Clone,
     Q: SymmetricProposal<P> + ?Sized,
@@ -122,64 +132,11 @@ where
     Ok((next, info))
 }
 
-/// The rough sketch of DESIGN §4: runs `proposals` random-walk steps from `start` and returns
-/// every proposal with its log density, accepted or not, in order, and the chain's last state.
-pub fn rough_sketch<P, Q, T, R>(
-    proposal: &Q,
-    rng: &mut R,
-    start: ChainState<P>,
-    proposals: usize,
-    target: &T,
-) -> Result<(Vec<ChainState<P>>, ChainState<P>), TargetError>
-where
-    P: Clone,
-    Q: SymmetricProposal<P> + ?Sized,
-    T: LogDensity<P> + ?Sized,
-    R: Rng + ?Sized,
-{
-    let mut sketch = Vec::with_capacity(proposals);
-    let mut state = start;
-    for _ in 0..proposals {
-        let (next, info) = step(proposal, rng, &state, target)?;
-        sketch.extend(info.proposal);
-        state = next;
-    }
-    Ok((sketch, state))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
-
-    #[test]
-    fn the_sketch_keeps_rejected_proposals() {
-        let mut rng = ChaCha8Rng::seed_from_u64(501);
-        // Support x > 0 only: proposals into x <= 0 are kept in the sketch but never accepted.
-        let target = |x: &DVector<f64>| {
-            if x[0] > 0.0 {
-                -0.5 * x[0] * x[0]
-            } else {
-                f64::NEG_INFINITY
-            }
-        };
-        let walk = GaussianRandomWalk::isotropic(1, 1.0).unwrap();
-        let start = init(DVector::from_vec(vec![0.5]), &target).unwrap();
-        let (sketch, last) = rough_sketch(&walk, &mut rng, start, 500, &target).unwrap();
-        assert_eq!(sketch.len(), 500);
-        let outside = sketch
-            .iter()
-            .filter(|s| s.log_density == f64::NEG_INFINITY)
-            .count();
-        assert!(outside > 50, "{outside} proposals outside the support");
-        assert!(
-            sketch
-                .iter()
-                .all(|s| (s.point[0] > 0.0) == s.log_density.is_finite())
-        );
-        assert!(last.point[0] > 0.0);
-    }
 
     #[test]
     fn a_target_error_is_returned_and_the_state_is_the_callers() {
@@ -193,7 +150,7 @@ mod tests {
                 Err(error) => break error,
             }
         };
-        assert!(matches!(error, TargetError::InvalidValue(v) if v.is_nan()));
+        assert!(matches!(error, StepError::InvalidValue(v) if v.is_nan()));
         assert!(state.point[0] <= 3.0);
     }
 

@@ -1,70 +1,38 @@
-//! Targets: log densities over a state space.
+//! Targets: log densities over a state space, with what else an evaluation found.
 
-use std::fmt;
+use std::convert::Infallible;
 
 /// A target density, as its logarithm (up to an additive constant) with respect to the state
-/// space's reference measure.
+/// space's reference measure, together with an auxiliary value the evaluation yields (for the
+/// grasp learner: the grasp's quality ε and verdict) and a typed error.
 ///
 /// `−∞` marks points outside the support (an invalid grasp). A target that cannot be evaluated
-/// returns an error; the samplers stop there and keep what they have. A NaN or `+∞` from a
-/// target is turned into [`TargetError::InvalidValue`] by the samplers.
+/// returns its error; the samplers stop there and keep what they have. A NaN or `+∞` from a
+/// target is turned into [`StepError::InvalidValue`](super::StepError::InvalidValue) by the
+/// samplers.
 ///
-/// Every closure `Fn(&P) -> f64` is a target.
+/// Every closure `Fn(&P) -> f64` is a target with no auxiliary value that never fails.
 pub trait LogDensity<P> {
-    /// `log π(x)`.
-    fn log_density(&self, x: &P) -> Result<f64, TargetError>;
+    /// What an evaluation yields besides the log density; kept with each chain state.
+    type Aux: Clone;
+    /// Why an evaluation failed.
+    type Error;
+
+    /// `log π(x)` and the auxiliary value of the evaluation at `x`.
+    fn log_density(&self, x: &P) -> Result<(f64, Self::Aux), Self::Error>;
 }
+
+/// The auxiliary value of target `T` on points `P`.
+pub type AuxOf<P, T> = <T as LogDensity<P>>::Aux;
+
+/// The error of target `T` on points `P`.
+pub type ErrorOf<P, T> = <T as LogDensity<P>>::Error;
 
 impl<P, F: Fn(&P) -> f64> LogDensity<P> for F {
-    fn log_density(&self, x: &P) -> Result<f64, TargetError> {
-        Ok(self(x))
-    }
-}
+    type Aux = ();
+    type Error = Infallible;
 
-/// Why a target could not give a log density.
-#[derive(Clone, Debug, PartialEq)]
-pub enum TargetError {
-    /// The target returned NaN or `+∞`.
-    InvalidValue(f64),
-    /// The target reported a failure (for example a callback's nonzero code), in words.
-    Failed(String),
-}
-
-impl fmt::Display for TargetError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            TargetError::InvalidValue(value) => {
-                write!(f, "the log density is {value}, which is neither finite nor -inf")
-            }
-            TargetError::Failed(reason) => f.write_str(reason),
-        }
-    }
-}
-
-impl std::error::Error for TargetError {}
-
-/// Evaluates a target, turning NaN and `+∞` into errors.
-pub(crate) fn evaluate<P, T: LogDensity<P> + ?Sized>(target: &T, x: &P) -> Result<f64, TargetError> {
-    let value = target.log_density(x)?;
-    if value.is_nan() || value == f64::INFINITY {
-        return Err(TargetError::InvalidValue(value));
-    }
-    Ok(value)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn nan_and_plus_infinity_are_errors_minus_infinity_is_not() {
-        let target = |x: &f64| *x;
-        assert_eq!(evaluate(&target, &1.5), Ok(1.5));
-        assert_eq!(evaluate(&target, &f64::NEG_INFINITY), Ok(f64::NEG_INFINITY));
-        assert!(matches!(evaluate(&target, &f64::NAN), Err(TargetError::InvalidValue(v)) if v.is_nan()));
-        assert_eq!(
-            evaluate(&target, &f64::INFINITY),
-            Err(TargetError::InvalidValue(f64::INFINITY))
-        );
+    fn log_density(&self, x: &P) -> Result<(f64, ()), Infallible> {
+        Ok((self(x), ()))
     }
 }
