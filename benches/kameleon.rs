@@ -7,11 +7,15 @@
 //!   (the learner's setting without its evaluator);
 //! - R^8, n = 1000, the Gaussian kernel of width 5 on the banana target (the setting of
 //!   Sejdinovic et al., and of `kameleon_vs_numpy.py --steps`).
+//!
+//! Times are the thread's CPU time (`CLOCK_THREAD_CPUTIME_ID`) on Unix, so that other work on a
+//! shared machine does not count; wall-clock time elsewhere.
 
 #[path = "../tests/common/banana.rs"]
 #[allow(dead_code)] // the target alone, not its quantile check
 mod banana;
 
+use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{Criterion, criterion_group, criterion_main};
 use graspmc::kernel::{DualQuaternionKernel, GaussianKernel, Kernel};
 use graspmc::pose::{Pose, TranslationWeight};
@@ -20,6 +24,61 @@ use graspmc::space::{EuclideanSpace, PoseSpace, StateSpace};
 use nalgebra::{DVector, UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+
+/// The calling thread's CPU time in nanoseconds, on Unix.
+#[cfg(unix)]
+fn thread_cpu_nanoseconds() -> Option<f64> {
+    let mut time = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `time` is a valid timespec to write to.
+    let status = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut time) };
+    (status == 0).then_some(time.tv_sec as f64 * 1e9 + time.tv_nsec as f64)
+}
+
+/// No thread CPU clock here: wall-clock time is measured instead.
+#[cfg(not(unix))]
+fn thread_cpu_nanoseconds() -> Option<f64> {
+    None
+}
+
+/// The thread's CPU time, or the wall-clock time without it.
+struct CpuTime {
+    wall: WallTime,
+}
+
+impl Measurement for CpuTime {
+    type Intermediate = (Option<f64>, std::time::Instant);
+    type Value = f64;
+
+    fn start(&self) -> Self::Intermediate {
+        (thread_cpu_nanoseconds(), std::time::Instant::now())
+    }
+
+    fn end(&self, (cpu, wall): Self::Intermediate) -> f64 {
+        match (cpu, thread_cpu_nanoseconds()) {
+            (Some(start), Some(end)) => end - start,
+            _ => wall.elapsed().as_nanos() as f64,
+        }
+    }
+
+    fn add(&self, a: &f64, b: &f64) -> f64 {
+        a + b
+    }
+
+    fn zero(&self) -> f64 {
+        0.0
+    }
+
+    fn to_f64(&self, value: &f64) -> f64 {
+        *value
+    }
+
+    fn formatter(&self) -> &dyn ValueFormatter {
+        self.wall.formatter()
+    }
+}
 
 /// Chains of this many seeds.
 const SEEDS: u64 = 32;
@@ -31,7 +90,7 @@ struct Chain<S: StateSpace, K> {
     rng: ChaCha8Rng,
 }
 
-fn bench_steps<S, K, T>(c: &mut Criterion, name: &str, target: &T, mut chains: Vec<Chain<S, K>>)
+fn bench_steps<S, K, T>(c: &mut Criterion<CpuTime>, name: &str, target: &T, mut chains: Vec<Chain<S, K>>)
 where
     S: StateSpace,
     K: Kernel<S::Point>,
@@ -68,7 +127,7 @@ fn chain<S: StateSpace, K: Kernel<S::Point>, T: LogDensity<S::Point, Aux = (), E
     Chain { kameleon, state, rng }
 }
 
-fn kameleon_steps(c: &mut Criterion) {
+fn kameleon_steps(c: &mut Criterion<CpuTime>) {
     let random_pose = |rng: &mut ChaCha8Rng| {
         Pose::new(
             Vector3::from_fn(|_, _| rng.random_range(-0.05..0.05)),
@@ -105,5 +164,9 @@ fn kameleon_steps(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, kameleon_steps);
+criterion_group! {
+    name = benches;
+    config = Criterion::default().with_measurement(CpuTime { wall: WallTime });
+    targets = kameleon_steps
+}
 criterion_main!(benches);

@@ -108,14 +108,15 @@ def kameleon_numpy(iterations, burn_in, subsample_size, seed):
 
 
 def post_burn_in_step_seconds(steps, subsample_size, seeds=32):
-    """Seconds per post-burn-in step, over chains of `seeds` seeds taken in turn."""
+    """CPU seconds per post-burn-in step (this thread's: other work on a shared machine does not
+    count, as in the Rust benchmark), over chains of `seeds` seeds taken in turn."""
     chains = []
     for seed in range(seeds):
         rng = np.random.default_rng(seed)
         subsample = rng.uniform(-5.0, 5.0, size=(subsample_size, D))
         x = rng.uniform(-5.0, 5.0, size=D)
         chains.append([rng, subsample, x, log_density(x), proposal(x, subsample)])
-    started = time.perf_counter()
+    started = time.thread_time()
     for t in range(steps):
         chain = chains[t % seeds]
         rng, subsample, x, lp, current = chain
@@ -126,7 +127,7 @@ def post_burn_in_step_seconds(steps, subsample_size, seeds=32):
         log_alpha = candidate_lp - lp + log_normal(-delta, reverse) - log_normal(delta, current)
         if rng.random() < math.exp(min(0.0, log_alpha)):
             chain[2:] = [candidate, candidate_lp, reverse]
-    return (time.perf_counter() - started) / steps
+    return (time.thread_time() - started) / steps
 
 
 def kameleon_rust(iterations, burn_in, subsample_size, seed):
@@ -152,7 +153,7 @@ def main():
     options = parser.parse_args()
     if options.steps > 0:
         seconds = post_burn_in_step_seconds(options.steps, options.subsample)
-        print(f"numpy post-burn-in step, banana d={D}, n={options.subsample}: {seconds * 1e6:.1f} us "
+        print(f"numpy post-burn-in step, banana d={D}, n={options.subsample}: {seconds * 1e6:.1f} us CPU "
               f"(numpy {np.__version__}, load average {os.getloadavg()[0]:.2f})")
         return 0
     rust_seconds, rust_error = kameleon_rust(options.iterations, options.burn_in, options.subsample, options.seed)
