@@ -78,6 +78,19 @@ def log_normal(delta, proposal_at):
     return -0.5 * standardised @ standardised - log_sqrt_det
 
 
+def kameleon_step(rng, subsample, x, lp, current):
+    """One Kameleon Metropolis-Hastings step from x (log density lp, proposal factor current):
+    the next (x, lp, proposal factor)."""
+    delta = current[0] @ rng.standard_normal(D)
+    candidate = x + delta
+    candidate_lp = log_density(candidate)
+    reverse = proposal(candidate, subsample)
+    log_alpha = candidate_lp - lp + log_normal(-delta, reverse) - log_normal(delta, current)
+    if rng.random() < math.exp(min(0.0, log_alpha)):
+        return candidate, candidate_lp, reverse
+    return x, lp, current
+
+
 def kameleon_numpy(iterations, burn_in, subsample_size, seed):
     rng = np.random.default_rng(seed)
     x = np.zeros(D)
@@ -93,13 +106,7 @@ def kameleon_numpy(iterations, burn_in, subsample_size, seed):
             chosen = rng.choice(len(pool), size=min(subsample_size, len(pool)), replace=False)
             subsample = pool[chosen]
             current = proposal(x, subsample)
-        delta = current[0] @ rng.standard_normal(D)
-        candidate = x + delta
-        candidate_lp = log_density(candidate)
-        reverse = proposal(candidate, subsample)
-        log_alpha = candidate_lp - lp + log_normal(-delta, reverse) - log_normal(delta, current)
-        if rng.random() < math.exp(min(0.0, log_alpha)):
-            x, lp, current = candidate, candidate_lp, reverse
+        x, lp, current = kameleon_step(rng, subsample, x, lp, current)
         if t < burn_in:
             history[t + 1] = x
         else:
@@ -119,14 +126,8 @@ def post_burn_in_step_seconds(steps, subsample_size, seeds=32):
     started = time.thread_time()
     for t in range(steps):
         chain = chains[t % seeds]
-        rng, subsample, x, lp, current = chain
-        delta = current[0] @ rng.standard_normal(D)
-        candidate = x + delta
-        candidate_lp = log_density(candidate)
-        reverse = proposal(candidate, subsample)
-        log_alpha = candidate_lp - lp + log_normal(-delta, reverse) - log_normal(delta, current)
-        if rng.random() < math.exp(min(0.0, log_alpha)):
-            chain[2:] = [candidate, candidate_lp, reverse]
+        rng, subsample = chain[0], chain[1]
+        chain[2:] = kameleon_step(rng, subsample, *chain[2:])
     return (time.thread_time() - started) / steps
 
 
