@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test of graspmc: formatting and lints, the Rust tests (with the header drift
-# check), a short bounded run of each fuzz target, the C/C++ tests under ctest with
-# AddressSanitizer and again under valgrind, and a consumer project built against the installed
+# check), the Python package's pytest suite, a short bounded run of each fuzz target, the
+# C/C++ tests under ctest with AddressSanitizer and again under valgrind, and a consumer project built against the installed
 # package with find_package and pkg-config (examples-c, the DART and Bullet evaluators
 # included), whose examples then run under valgrind too.
 #
@@ -98,6 +98,9 @@ if cargo nextest --version >/dev/null 2>&1; then
 else
   cargo test --locked --profile ci --workspace -- --include-ignored
 fi
+
+step "the Python package: pip install . (ci profile) into a venv, then pytest"
+bash scripts/test-python.sh
 
 step "benchmarks and examples build (they are run by hand: cargo bench)"
 cargo build --locked --profile ci --workspace --benches --examples
