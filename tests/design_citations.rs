@@ -4,9 +4,10 @@
 use std::path::{Path, PathBuf};
 
 /// Folders and files whose text is checked, relative to the crate root.
-const CHECKED: [&str; 13] = [
+const CHECKED: [&str; 14] = [
     "src",
     "cli",
+    "python",
     "tests",
     "benches",
     "examples",
@@ -21,8 +22,8 @@ const CHECKED: [&str; 13] = [
 ];
 
 /// Extensions of the text files looked at.
-const TEXT: [&str; 12] = [
-    "rs", "c", "cpp", "h", "hpp", "md", "sh", "py", "txt", "cmake", "in", "toml",
+const TEXT: [&str; 13] = [
+    "rs", "c", "cpp", "h", "hpp", "md", "sh", "py", "pyi", "txt", "cmake", "in", "toml",
 ];
 
 fn root() -> PathBuf {

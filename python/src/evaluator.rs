@@ -401,10 +401,7 @@ pub fn demonstrate(
     });
     let (found, stats, outcome) = match searched {
         Ok(outcome) => (outcome.demonstrations, outcome.stats, "complete"),
-        Err(DemonstrationError::TooFew { found, stats, wanted }) if allow_fewer => {
-            let _ = wanted;
-            (found, *stats, "too_few")
-        }
+        Err(DemonstrationError::TooFew { found, stats, .. }) if allow_fewer => (found, *stats, "too_few"),
         Err(DemonstrationError::Cancelled { found, stats }) => {
             // A progress callback that raised cancelled the search: its exception comes out.
             if let Some(error) = crate::convert::take_callback_error() {
