@@ -57,6 +57,12 @@ need_package libbullet-dev
 install_missing
 need_rust_components
 
+# The Python tests' packages (from PyPI: mostly downloads) install beside the Rust build; the
+# Python step waits for them.
+python_deps_log=$(mktemp)
+bash scripts/test-python.sh deps >"$python_deps_log" 2>&1 &
+python_deps=$!
+
 step "cargo fmt --check"
 cargo fmt --all -- --check
 
@@ -100,6 +106,8 @@ else
 fi
 
 step "the Python package: pip install . (ci profile) into a venv, then pytest"
+wait "$python_deps" || { cat "$python_deps_log"; echo "error: installing the Python tests' packages failed" >&2; exit 1; }
+rm -f "$python_deps_log"
 bash scripts/test-python.sh
 
 step "benchmarks and examples build (they are run by hand: cargo bench)"
