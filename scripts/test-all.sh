@@ -105,13 +105,12 @@ else
   cargo test --locked --profile ci --workspace -- --include-ignored
 fi
 
-step "the Python package: pip install . (ci profile) into a venv, then pytest"
-wait "$python_deps" || { cat "$python_deps_log"; echo "error: installing the Python tests' packages failed" >&2; exit 1; }
-rm -f "$python_deps_log"
-bash scripts/test-python.sh
-
 step "benchmarks and examples build (they are run by hand: cargo bench)"
 cargo build --locked --profile ci --workspace --benches --examples
+
+# Waited for here, before the steps that run jobs in parallel (their `wait` would reap it).
+wait "$python_deps" || { cat "$python_deps_log"; echo "error: installing the Python tests' packages failed" >&2; exit 1; }
+rm -f "$python_deps_log"
 
 step "fuzzing: each cargo-fuzz target of fuzz/ for ${GRASPMC_FUZZ_SECONDS:=10} s from its seeds"
 # cargo-fuzz builds with nightly-only flags (sanitizer coverage); RUSTC_BOOTSTRAP=1 lets the
@@ -241,5 +240,10 @@ memcheck() {
 in_parallel "memcheck bullet_agreement --show 0" "memcheck dart_evaluator 20" \
   "memcheck bullet_evaluator --iterations 20 --sketch 100" "memcheck learn_grasps pan 20" "memcheck map_grasp" \
   "memcheck evaluate_grasp" "memcheck quality_callback"
+
+# Last: maturin builds the PyO3 crate with the extension-module setting, which the cargo builds
+# above do not have, so here it is rebuilt once (the library is not).
+step "the Python package: pip install . (ci profile) into a venv, then pytest"
+bash scripts/test-python.sh
 
 step "done: every step passed in $((SECONDS - started)) s"

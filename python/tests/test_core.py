@@ -391,6 +391,34 @@ def test_threads_share_an_evaluator_and_learn_in_parallel(franka_on_pitcher, pit
         np.testing.assert_array_equal(a, b)
 
 
+def test_a_long_call_releases_the_gil(franka_on_pitcher, pitcher_demonstrations):
+    """With a switch interval of minutes, the main thread runs during another thread's call
+    only if that call released the GIL."""
+    import sys
+
+    rng = np.random.default_rng(0)
+    poses = np.repeat(pitcher_demonstrations.poses, 1000, axis=0)
+    poses[:, :3] += rng.normal(scale=0.002, size=(len(poses), 3))
+    about_to_call, finished = threading.Event(), threading.Event()
+
+    def evaluate_many():
+        about_to_call.set()
+        franka_on_pitcher.evaluate(poses)
+        finished.set()
+
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(300.0)
+    try:
+        worker = threading.Thread(target=evaluate_many)
+        worker.start()
+        about_to_call.wait()
+        ran_during_the_call = not finished.is_set()
+        worker.join()
+    finally:
+        sys.setswitchinterval(interval)
+    assert ran_during_the_call
+
+
 # --- the generic sampler ----------------------------------------------------------------
 
 
