@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Runs every test of graspmc: formatting and lints, the Rust tests (with the header drift
-# check), the Python package's pytest suite, a short bounded run of each fuzz target, the
-# C/C++ tests under ctest with AddressSanitizer and again under valgrind, and a consumer project built against the installed
+# check), a short bounded run of each fuzz target, the C/C++ tests under ctest with
+# AddressSanitizer and again under valgrind, a consumer project built against the installed
 # package with find_package and pkg-config (examples-c, the DART and Bullet evaluators
-# included), whose examples then run under valgrind too.
+# included), whose examples then run under valgrind too, and last the Python package's pytest
+# suite.
 #
 # On a fresh Debian machine with only the Rust toolchain it first installs what is missing
 # (apt-get as root, or through sudo), Bullet for the Bullet example included.
