@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Runs every test of graspmc: formatting and lints, the Rust tests (with the header drift
 # check), a short bounded run of each fuzz target, the C/C++ tests under ctest with
-# AddressSanitizer and again under valgrind, and a consumer project built against the installed
+# AddressSanitizer and again under valgrind, a consumer project built against the installed
 # package with find_package and pkg-config (examples-c, the DART and Bullet evaluators
-# included), whose examples then run under valgrind too.
+# included), whose examples then run under valgrind too, and last the Python package's pytest
+# suite.
 #
 # On a fresh Debian machine with only the Rust toolchain it first installs what is missing
 # (apt-get as root, or through sudo), Bullet for the Bullet example included.
@@ -57,6 +58,12 @@ need_package libbullet-dev
 install_missing
 need_rust_components
 
+# The Python tests' packages (from PyPI: mostly downloads) install beside the Rust build; the
+# Python step waits for them.
+python_deps_log=$(mktemp)
+bash scripts/test-python.sh deps >"$python_deps_log" 2>&1 &
+python_deps=$!
+
 step "cargo fmt --check"
 cargo fmt --all -- --check
 
@@ -101,6 +108,10 @@ fi
 
 step "benchmarks and examples build (they are run by hand: cargo bench)"
 cargo build --locked --profile ci --workspace --benches --examples
+
+# Waited for here, before the steps that run jobs in parallel (their `wait` would reap it).
+wait "$python_deps" || { cat "$python_deps_log"; echo "error: installing the Python tests' packages failed" >&2; exit 1; }
+rm -f "$python_deps_log"
 
 step "fuzzing: each cargo-fuzz target of fuzz/ for ${GRASPMC_FUZZ_SECONDS:=10} s from its seeds"
 # cargo-fuzz builds with nightly-only flags (sanitizer coverage); RUSTC_BOOTSTRAP=1 lets the
@@ -230,5 +241,10 @@ memcheck() {
 in_parallel "memcheck bullet_agreement --show 0" "memcheck dart_evaluator 20" \
   "memcheck bullet_evaluator --iterations 20 --sketch 100" "memcheck learn_grasps pan 20" "memcheck map_grasp" \
   "memcheck evaluate_grasp" "memcheck quality_callback"
+
+# Last: maturin builds the PyO3 crate with the extension-module setting, which the cargo builds
+# above do not have, so here it is rebuilt once (the library is not).
+step "the Python package: pip install . (ci profile) into a venv, then pytest"
+bash scripts/test-python.sh
 
 step "done: every step passed in $((SECONDS - started)) s"
