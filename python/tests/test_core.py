@@ -131,8 +131,8 @@ def test_builtin_evaluator_on_demonstrations_of_a_real_gripper(franka_on_pitcher
     results = franka_on_pitcher.evaluate(demos.poses)
     assert len(results) == 3
     assert list(results.statuses) == [0, 0, 0]
-    # The poses come back renormalised, so ε agrees to rounding.
-    np.testing.assert_allclose(results.epsilons, demos.qualities, rtol=1e-9)
+    # The poses come back bit for bit, so ε is the demonstration's.
+    np.testing.assert_array_equal(results.epsilons, demos.qualities)
     assert results.contacts.shape == (results.contact_counts.sum(), 6)
     assert results.joint_values.shape[0] == 3
     single = franka_on_pitcher.evaluate(demos.poses[0])

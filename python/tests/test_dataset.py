@@ -71,10 +71,9 @@ def test_local_run_writes_one_complete_file_per_pair(local_run, meshes, gripper)
             evaluator_cache[mesh] = graspmc.Evaluator.builtin(graspmc.Gripper.load_urdf(gripper), obj)
         checked = evaluator_cache[mesh].evaluate(poses)
         np.testing.assert_array_equal(checked.statuses, 0)
-        # A pose read back from its 7 stored values differs from the chain's state by the
-        # renormalisation of its quaternion (~1e-16), and the fingers' closing can amplify that
-        # (seen: 9e-4 relative on one grasp of 15), so ε agrees closely, not to rounding.
-        np.testing.assert_allclose(checked.epsilons, epsilon, rtol=1e-2)
+        # A pose read back from its 7 stored values is bit for bit the chain's state, so its
+        # evaluation is the learner's.
+        np.testing.assert_array_equal(checked.epsilons, epsilon)
 
 
 def test_seeds_depend_on_the_pair_alone(meshes, gripper):

@@ -33,10 +33,13 @@ impl Pose {
     }
 
     /// A pose from a translation and a rotation; the rotation is stored in canonical sign.
+    ///
+    /// An orientation whose norm has drifted from 1 by more than rounding ([`ROUNDING_NORM`]),
+    /// as long products of rotations do, is renormalised; one that has not is kept bit for bit.
     pub fn new(position: Vector3<f64>, orientation: UnitQuaternion<f64>) -> Self {
         Self {
             position,
-            orientation: canonical_sign(orientation),
+            orientation: canonical_sign(without_drift(orientation)),
         }
     }
 
@@ -48,7 +51,9 @@ impl Pose {
     /// A pose from raw numbers: a position and a quaternion `w, x, y, z`.
     ///
     /// Fails when a number is not finite or when the quaternion's norm is off 1 by more than
-    /// [`UNIT_TOLERANCE`]; within it the quaternion is renormalised.
+    /// [`UNIT_TOLERANCE`]; within it the quaternion is renormalised, unless its norm is already 1
+    /// to rounding ([`ROUNDING_NORM`]), when it is kept bit for bit: a pose written out and read
+    /// back is the same pose.
     pub fn try_from_arrays(position: [f64; 3], orientation_wxyz: [f64; 4]) -> Result<Self, PoseError> {
         if !position.iter().all(|v| v.is_finite()) {
             return Err(PoseError::NonFinite { what: "position" });
@@ -199,7 +204,14 @@ impl std::ops::Mul for Pose {
     }
 }
 
-/// Checks and renormalises a quaternion read from outside; `what` names it in the error.
+/// How far from 1 the norm of a quaternion read from outside may be for it to be kept as given:
+/// a few units of rounding, as far as the quaternions this library computes are off.
+/// Renormalising such a quaternion would move it by as much again, and a learned grasp read
+/// back from a file would then be evaluated at a pose one rounding away from the learner's.
+const ROUNDING_NORM: f64 = 8.0 * f64::EPSILON;
+
+/// Checks a quaternion read from outside and renormalises it unless its norm is 1 to rounding
+/// ([`ROUNDING_NORM`]); `what` names it in the error.
 fn unit_quaternion(q: Quaternion<f64>, what: &'static str) -> Result<UnitQuaternion<f64>, PoseError> {
     if !q.coords.iter().all(|v| v.is_finite()) {
         return Err(PoseError::NonFinite { what });
@@ -208,7 +220,17 @@ fn unit_quaternion(q: Quaternion<f64>, what: &'static str) -> Result<UnitQuatern
     if (norm - 1.0).abs() > UNIT_TOLERANCE {
         return Err(PoseError::NotUnitQuaternion { what, norm });
     }
-    Ok(UnitQuaternion::new_normalize(q))
+    Ok(without_drift(UnitQuaternion::new_unchecked(q)))
+}
+
+/// `q` renormalised if its norm is off 1 by more than [`ROUNDING_NORM`], else `q` as it is.
+fn without_drift(q: UnitQuaternion<f64>) -> UnitQuaternion<f64> {
+    // |q|² − 1 ≈ 2 (|q| − 1), without the square root.
+    if (q.norm_squared() - 1.0).abs() <= 2.0 * ROUNDING_NORM {
+        q
+    } else {
+        UnitQuaternion::new_normalize(q.into_inner())
+    }
 }
 
 /// The representative of `{q, −q}` with `w > 0`, or for `w = 0` the first non-zero of `x, y, z`
@@ -272,6 +294,25 @@ mod tests {
             Err(PoseError::NonFinite { what: "position" })
         );
         assert!(Pose::try_from_arrays([0.0; 3], [1.0 + 5e-7, 0.0, 0.0, 0.0]).is_ok());
+    }
+
+    #[test]
+    fn reads_back_the_poses_it_writes_bit_for_bit() {
+        // Compositions leave the quaternion's norm a few roundings off 1; written out and read
+        // back, the pose is the same pose, not one renormalised a rounding away.
+        let step = Pose::new(
+            Vector3::new(0.01, -0.02, 0.03),
+            UnitQuaternion::from_scaled_axis(Vector3::new(0.3, -0.7, 1.1)),
+        );
+        let mut pose = Pose::identity();
+        for _ in 0..200 {
+            pose = pose.compose(&step);
+            let read = Pose::try_from_arrays((*pose.position()).into(), pose.orientation_wxyz()).unwrap();
+            assert_eq!(read, pose);
+        }
+        // A norm off 1 by more than rounding is renormalised.
+        let read = Pose::try_from_arrays([0.0; 3], [1.0 + 1e-9, 0.0, 0.0, 0.0]).unwrap();
+        assert_eq!(read.orientation_wxyz(), [1.0, 0.0, 0.0, 0.0]);
     }
 
     #[test]
