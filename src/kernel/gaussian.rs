@@ -3,7 +3,9 @@
 use nalgebra::DVector;
 
 use super::Kernel;
+use super::exponential::exp;
 use super::kernel_function::checked_width;
+use super::wide_vectors::with_wide_vectors;
 
 /// `k(x, z) = exp(−|x − z|² / (2σ²))` on R^d, with gradient `∇_x k = k (z − x) / σ²`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -24,6 +26,12 @@ impl GaussianKernel {
             width,
             inverse_variance: 1.0 / (width * width),
         }
+    }
+
+    /// `k/σ²` at squared distance `distance_squared`: the gradient is this times `z − x`.
+    #[inline]
+    fn gradient_factor(&self, distance_squared: f64) -> f64 {
+        exp(-0.5 * distance_squared * self.inverse_variance) * self.inverse_variance
     }
 }
 
@@ -52,10 +60,69 @@ impl Kernel<DVector<f64>> for GaussianKernel {
             *g = b - a;
             distance_squared += *g * *g;
         }
-        let factor = (-0.5 * distance_squared * self.inverse_variance).exp() * self.inverse_variance;
+        let factor = self.gradient_factor(distance_squared);
         gradient.iter_mut().for_each(|g| *g *= factor);
     }
+
+    /// The subsample's coordinates, coordinate by coordinate (`z_i[j]` at `j * n + i`).
+    fn subsample_layout(&self, subsample: &[DVector<f64>]) -> Vec<f64> {
+        let count = subsample.len();
+        let dimension = subsample.first().map_or(0, |z| z.len());
+        let mut layout = vec![0.0; count * dimension];
+        for (i, z) in subsample.iter().enumerate() {
+            for (j, value) in z.iter().enumerate() {
+                layout[j * count + i] = *value;
+            }
+        }
+        layout
+    }
+
+    /// The same values as [`Kernel::gradient`] point by point, in passes over the contiguous
+    /// coordinates that the compiler vectorises, a block of points at a time (which keeps the
+    /// block in the first-level cache): the differences `z_i − x` coordinate by coordinate with
+    /// the squared distances summed alongside, then each column times `k(x, z_i)/σ²`.
+    fn subsample_gradients(
+        &self,
+        x: &DVector<f64>,
+        subsample: &[DVector<f64>],
+        layout: &[f64],
+        columns: &mut [f64],
+    ) {
+        let count = subsample.len();
+        if count == 0 {
+            return;
+        }
+        debug_assert_eq!(layout.len(), columns.len(), "a layout of another subsample");
+        with_wide_vectors(
+            #[inline(always)]
+            || {
+                for start in (0..count).step_by(GRADIENT_BLOCK) {
+                    let block = start..(start + GRADIENT_BLOCK).min(count);
+                    let mut factors = [0.0; GRADIENT_BLOCK];
+                    let factors = &mut factors[..block.len()];
+                    for (j, x_j) in x.iter().enumerate() {
+                        let column = &mut columns[j * count..][block.clone()];
+                        let coordinates = &layout[j * count..][block.clone()];
+                        for ((g, z), distance_squared) in
+                            column.iter_mut().zip(coordinates).zip(factors.iter_mut())
+                        {
+                            *g = z - x_j;
+                            *distance_squared += *g * *g;
+                        }
+                    }
+                    factors.iter_mut().for_each(|f| *f = self.gradient_factor(*f));
+                    for j in 0..x.len() {
+                        let column = &mut columns[j * count..][block.clone()];
+                        column.iter_mut().zip(&*factors).for_each(|(g, f)| *g *= f);
+                    }
+                }
+            },
+        );
+    }
 }
+
+/// The points per block of [`GaussianKernel`]'s [`Kernel::subsample_gradients`].
+const GRADIENT_BLOCK: usize = 256;
 
 #[cfg(test)]
 mod tests {
@@ -73,6 +140,24 @@ mod tests {
         kernel.gradient(&x, &z, &mut gradient);
         assert_eq!(gradient[0], 0.0);
         assert!((gradient[1] - k * 0.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn subsample_gradients_are_the_pointwise_gradients() {
+        let kernel = GaussianKernel::new(0.8);
+        let point = |i: usize| DVector::from_fn(3, |j, _| ((i * 7 + j * 3) % 11) as f64 * 0.3 - 1.5);
+        let subsample: Vec<_> = (0..21).map(point).collect();
+        let x = DVector::from_vec(vec![0.1, -0.4, 0.7]);
+        let layout = kernel.subsample_layout(&subsample);
+        let mut columns = vec![f64::NAN; 3 * subsample.len()];
+        kernel.subsample_gradients(&x, &subsample, &layout, &mut columns);
+        for (i, z) in subsample.iter().enumerate() {
+            let mut gradient = [0.0; 3];
+            kernel.gradient(&x, z, &mut gradient);
+            for (j, g) in gradient.iter().enumerate() {
+                assert_eq!(columns[j * subsample.len() + i], *g, "point {i}, coordinate {j}");
+            }
+        }
     }
 
     #[test]

@@ -27,6 +27,34 @@ pub trait Kernel<P> {
     /// Writes `∇_δ k(x ⊕ δ, z)` at `δ = 0` into `gradient` (one entry per chart coordinate).
     fn gradient(&self, x: &P, z: &P, gradient: &mut [f64]);
 
+    /// What [`Kernel::subsample_gradients`] reads of a subsample besides its points, laid out
+    /// for its loops: computed from the points alone (never from the width, which may change
+    /// while the subsample stays), once per subsample. The default keeps nothing.
+    fn subsample_layout(&self, subsample: &[P]) -> Vec<f64> {
+        let _ = subsample;
+        Vec::new()
+    }
+
+    /// Writes `∇_δ k(x ⊕ δ, z_i)|₀` for every point `z_i` of `subsample` into `columns`,
+    /// coordinate by coordinate: entry `j` of point `i` at `columns[j * n + i]`, `n` points, so
+    /// `columns` holds `n` times the chart dimension. `layout` is
+    /// [`Kernel::subsample_layout`] of `subsample`. The default calls [`Kernel::gradient`] for
+    /// each point.
+    fn subsample_gradients(&self, x: &P, subsample: &[P], layout: &[f64], columns: &mut [f64]) {
+        let _ = layout;
+        let count = subsample.len();
+        if count == 0 {
+            return;
+        }
+        let mut gradient = vec![0.0; columns.len() / count];
+        for (i, z) in subsample.iter().enumerate() {
+            self.gradient(x, z, &mut gradient);
+            for (j, value) in gradient.iter().enumerate() {
+                columns[j * count + i] = *value;
+            }
+        }
+    }
+
     /// The unit, in chart units, in which the kernel measures chart coordinate `coordinate`:
     /// 1 (the default) unless its distance takes that coordinate in other units, as the
     /// dual-quaternion kernel takes translations in its length unit `u`.

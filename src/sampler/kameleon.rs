@@ -1,14 +1,16 @@
 //! MCMC Kameleon (kernel adaptive Metropolis–Hastings, Sejdinovic et al. 2014) on the chart of
 //! a state space, with the exact proposal ratio of docs/design.md ("Samplers").
 
-use nalgebra::{DMatrix, DMatrixView, DVector};
+use std::cell::Cell;
+
+use nalgebra::{DMatrix, DVector};
 use rand::Rng;
 
 use super::centred_gaussian::CentredGaussian;
 use super::chain_state::metropolis_accept;
 use super::target::{AuxOf, ErrorOf};
 use super::{ChainState, LocalStepInfo, LogDensity, ParamError, StepError};
-use crate::kernel::Kernel;
+use crate::kernel::{Kernel, with_wide_vectors};
 use crate::space::StateSpace;
 
 /// The subsample size `n` of the paper.
@@ -89,11 +91,11 @@ pub struct Kameleon<S: StateSpace, K> {
     kernel: K,
     /// `S²`, the squared units of the kernel's chart coordinates (which its width leaves alone).
     unit_squares: Vec<f64>,
-    /// Whether some unit is not 1.
-    scaled: bool,
     noise_variances: DVector<f64>,
     scale: f64,
     subsample: Vec<S::Point>,
+    /// The kernel's [`Kernel::subsample_layout`] of `subsample`.
+    layout: Vec<f64>,
 }
 
 /// The outcome of a Kameleon step with target `T`: the state after it and what it did, or the
@@ -135,15 +137,14 @@ impl<S: StateSpace, K: Kernel<S::Point>> Kameleon<S, K> {
         let unit_squares: Vec<f64> = (0..space.dimension())
             .map(|j| kernel.chart_unit(j).powi(2))
             .collect();
-        let scaled = unit_squares.iter().any(|s| *s != 1.0);
         Ok(Self {
             space,
             kernel,
             unit_squares,
-            scaled,
             noise_variances: noise.map(|g| g * g),
             scale,
             subsample: Vec::new(),
+            layout: Vec::new(),
         })
     }
 
@@ -169,6 +170,7 @@ impl<S: StateSpace, K: Kernel<S::Point>> Kameleon<S, K> {
 
     /// Replaces the subsample `z`.
     pub fn set_subsample(&mut self, subsample: Vec<S::Point>) {
+        self.layout = self.kernel.subsample_layout(&subsample);
         self.subsample = subsample;
     }
 
@@ -197,45 +199,32 @@ impl<S: StateSpace, K: Kernel<S::Point>> Kameleon<S, K> {
     pub fn proposal_covariance(&self, x: &S::Point) -> DMatrix<f64> {
         let dimension = self.space.dimension();
         let count = self.subsample.len();
-        // The rows g_i of S²∇k, less the first one, c = g_1: with s = Σ (g_i − c), the centred
-        // Gram matrix is Σ (g_i − ḡ)(g_i − ḡ)ᵀ = Σ (g_i − c)(g_i − c)ᵀ − s sᵀ/n, exactly, and the
-        // shift keeps the subtraction as well conditioned as the centring itself. One pass over
-        // the subsample then, and a GEMM on its buffer.
-        let mut rows = vec![0.0; count * dimension];
-        let mut shift = vec![0.0; dimension];
-        let mut sums = vec![0.0; dimension];
-        for (i, (row, z)) in rows.chunks_exact_mut(dimension).zip(&self.subsample).enumerate() {
-            self.kernel.gradient(x, z, row);
-            if self.scaled {
-                row.iter_mut().zip(&self.unit_squares).for_each(|(v, s)| *v *= s);
-            }
-            if i == 0 {
-                shift.copy_from_slice(row);
-            }
-            row.iter_mut()
-                .zip(&shift)
-                .zip(sums.iter_mut())
-                .for_each(|((v, c), sum)| {
-                    *v -= c;
-                    *sum += *v;
-                });
+        let mut covariance = DMatrix::from_diagonal(&self.noise_variances);
+        if count == 0 {
+            return covariance;
         }
-        // M = 2 · gradients, so ν² S²MᵀHMS² = 4ν² GᵀHG for the scaled gradients G. The
-        // row-major buffer is Gᵀ column-major; the product is a GEMM that nalgebra hands to
-        // matrixmultiply.
-        let transposed = DMatrixView::from_slice(&rows, dimension, count);
-        let shifted = DMatrixView::from_slice_with_strides(&rows, count, dimension, dimension, 1);
-        let mut covariance = DMatrix::zeros(dimension, dimension);
+        // The columns g_j of ∇k over the subsample, each less its first entry c_j: with
+        // s_j = Σ_i (g_ij − c_j), the centred Gram matrix is Σ (g_i − ḡ)(g_i − ḡ)ᵀ =
+        // Σ (g_i − c)(g_i − c)ᵀ − s sᵀ/n, exactly, and the shift keeps the subtraction as well
+        // conditioned as the centring itself.
+        let mut columns = GRADIENT_COLUMNS.take();
+        columns.resize(count * dimension, 0.0);
+        self.kernel
+            .subsample_gradients(x, &self.subsample, &self.layout, &mut columns);
+        let (gram, sums) = with_wide_vectors(
+            #[inline(always)]
+            || shifted_gram(&mut columns, count),
+        );
+        GRADIENT_COLUMNS.set(columns);
+        // M = 2 ∇k, so ν² S²MᵀHMS² has entries 4ν² s_a² s_b² (g_aᵀg_b − s_a s_b/n).
         let kernel_scale = 4.0 * self.scale * self.scale;
-        covariance.gemm(kernel_scale, &transposed, &shifted, 0.0);
-        let correction = kernel_scale / count.max(1) as f64;
         for a in 0..dimension {
             for b in a..dimension {
-                let entry = covariance[(b, a)] - correction * sums[a] * sums[b];
-                covariance[(b, a)] = entry;
-                covariance[(a, b)] = entry;
+                let centred = gram[a * dimension + b] - sums[a] * sums[b] / count as f64;
+                let entry = kernel_scale * self.unit_squares[a] * self.unit_squares[b] * centred;
+                covariance[(a, b)] += entry;
+                covariance[(b, a)] = covariance[(a, b)];
             }
-            covariance[(a, a)] += self.noise_variances[a];
         }
         covariance
     }
@@ -323,6 +312,68 @@ impl<S: StateSpace, K: Kernel<S::Point>> Kameleon<S, K> {
     }
 }
 
+thread_local! {
+    /// The gradient columns of [`Kameleon::proposal_covariance`], kept between the calls on a
+    /// thread so that a step neither allocates nor zeroes them.
+    static GRADIENT_COLUMNS: Cell<Vec<f64>> = const { Cell::new(Vec::new()) };
+}
+
+/// The partial sums of the sums in [`shifted_gram`]: independent lanes, enough for the
+/// compiler to keep several vector registers of them busy at once, added in a fixed order at
+/// the end, so that a result is the same on every CPU whatever its vector width.
+const LANES: usize = 16;
+
+/// For `columns` (`d` of `count` entries, one after the other): subtracts from each column its
+/// first entry, and returns the upper triangle of the shifted columns' Gram matrix (entry
+/// `(a, b)`, `a ≤ b`, at `a * d + b`) and their sums.
+#[inline(always)]
+fn shifted_gram(columns: &mut [f64], count: usize) -> (Vec<f64>, Vec<f64>) {
+    let dimension = columns.len() / count;
+    let mut sums = vec![0.0; dimension];
+    for (column, sum) in columns.chunks_exact_mut(count).zip(sums.iter_mut()) {
+        *sum = shift_to_first(column);
+    }
+    let mut gram = vec![0.0; dimension * dimension];
+    for (a, one) in columns.chunks_exact(count).enumerate() {
+        for (b, other) in columns.chunks_exact(count).enumerate().skip(a) {
+            gram[a * dimension + b] = lane_dot(one, other);
+        }
+    }
+    (gram, sums)
+}
+
+/// Subtracts from `column` its first entry and returns the sum of the result, in [`LANES`]
+/// partial sums.
+#[inline(always)]
+fn shift_to_first(column: &mut [f64]) -> f64 {
+    let shift = column[0];
+    let (chunks, rest) = column.as_chunks_mut::<LANES>();
+    let mut partial = [0.0; LANES];
+    for chunk in chunks {
+        for (value, sum) in chunk.iter_mut().zip(partial.iter_mut()) {
+            *value -= shift;
+            *sum += *value;
+        }
+    }
+    rest.iter_mut().for_each(|value| *value -= shift);
+    partial.iter().sum::<f64>() + rest.iter().sum::<f64>()
+}
+
+/// `Σ a_i b_i` over equally long slices, in [`LANES`] partial sums.
+#[inline(always)]
+fn lane_dot(a: &[f64], b: &[f64]) -> f64 {
+    let (a_chunks, a_rest) = a.as_chunks::<LANES>();
+    let (b_chunks, b_rest) = b.as_chunks::<LANES>();
+    let mut partial = [0.0; LANES];
+    for (x, y) in a_chunks.iter().zip(b_chunks) {
+        for lane in 0..LANES {
+            partial[lane] += x[lane] * y[lane];
+        }
+    }
+    let rest: f64 = a_rest.iter().zip(b_rest).map(|(x, y)| x * y).sum();
+    partial.iter().sum::<f64>() + rest
+}
+
 fn check_scale(scale: f64) -> Result<(), ParamError> {
     if scale.is_finite() && scale > 0.0 {
         Ok(())
@@ -339,7 +390,7 @@ mod tests {
     use super::*;
     use crate::kernel::GaussianKernel;
     use crate::space::EuclideanSpace;
-    use rand::SeedableRng;
+    use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
     fn point(values: &[f64]) -> DVector<f64> {
@@ -374,6 +425,38 @@ mod tests {
         let h = DMatrix::identity(3, 3) - DMatrix::from_element(3, 3, 1.0 / 3.0);
         let expected = DMatrix::from_diagonal(&point(&[0.09, 0.04])) + m.transpose() * h * m * 0.81;
         assert!((kameleon.proposal_covariance(&x) - expected).amax() < 1e-14);
+    }
+
+    #[test]
+    fn proposal_covariance_matches_a_direct_computation_over_many_lanes() {
+        // 37 points: two whole chunks of the lane sums and a rest, away from the origin.
+        let mut rng = ChaCha8Rng::seed_from_u64(603);
+        let dimension = 5;
+        let random =
+            |rng: &mut ChaCha8Rng| DVector::from_fn(dimension, |_, _| 10.0 + rng.random_range(-2.0..2.0));
+        let subsample: Vec<_> = (0..37).map(|_| random(&mut rng)).collect();
+        let kernel = GaussianKernel::new(1.3);
+        let noise = DVector::from_element(dimension, 0.1);
+        let mut kameleon = Kameleon::new(EuclideanSpace::new(dimension), kernel, &noise, 0.7).unwrap();
+        kameleon.set_subsample(subsample.clone());
+        for _ in 0..5 {
+            let x = random(&mut rng);
+            let mut m = DMatrix::zeros(subsample.len(), dimension);
+            for (i, z) in subsample.iter().enumerate() {
+                let mut g = vec![0.0; dimension];
+                kernel.gradient(&x, z, &mut g);
+                m.row_mut(i).iter_mut().zip(&g).for_each(|(m, g)| *m = 2.0 * g);
+            }
+            let n = subsample.len() as f64;
+            let h = DMatrix::identity(37, 37) - DMatrix::from_element(37, 37, 1.0 / n);
+            let expected = DMatrix::from_diagonal(&noise.map(|g| g * g)) + m.transpose() * h * m * 0.49;
+            let actual = kameleon.proposal_covariance(&x);
+            assert!(
+                (&actual - &expected).amax() < 1e-13 * expected.amax(),
+                "{actual} vs {expected}"
+            );
+            assert_eq!(actual, actual.transpose());
+        }
     }
 
     #[test]
