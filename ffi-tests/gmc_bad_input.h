@@ -25,6 +25,21 @@
     usable;                                           \
   } while (0)
 
+/* Defines `static gmc_status name(const void *input, void *context)` (the call of a sized-input
+ * check): the status of `make`, a call that may read `input` and `context` and writes a new
+ * handle of type `handle_type` to `&made`, which is freed with `free_handle` whatever the call
+ * did. */
+#define MADE_AND_FREED(name, handle_type, free_handle, make) \
+  static gmc_status name(const void *input, void *context) { \
+    handle_type made = NULL;                                  \
+    gmc_status status;                                        \
+    (void)input;                                              \
+    (void)context;                                            \
+    status = make;                                            \
+    free_handle(made);                                        \
+    return status;                                            \
+  }
+
 static const gmc_pose BAD_INPUT_IDENTITY = {{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0, 0.0}};
 
 /* The tetrahedron of ffi-tests/data. */

@@ -307,30 +307,12 @@ static void bad_gws_input(void) {
 static const double TETRAHEDRON[12] = {0, 0, 0, 0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.01};
 static const uint32_t TETRAHEDRON_FACES[12] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
 
-static gmc_status load_with_object_options(const void *input, void *context) {
-  const gmc_object *loaded = NULL;
-  gmc_status status;
-  (void)context;
-  status = gmc_object_load_mesh(GMC_TEST_DATA "/tetrahedron.obj", (const gmc_object_options *)input, &loaded);
-  gmc_object_free(loaded);
-  return status;
-}
-static gmc_status object_from_vertices(const void *input, void *context) {
-  const gmc_object *built = NULL;
-  gmc_status status;
-  (void)context;
-  status = gmc_object_from_triangles((const double *)input, 4, TETRAHEDRON_FACES, 4, NULL, &built);
-  gmc_object_free(built);
-  return status;
-}
-static gmc_status object_from_faces(const void *input, void *context) {
-  const gmc_object *built = NULL;
-  gmc_status status;
-  (void)context;
-  status = gmc_object_from_triangles(TETRAHEDRON, 4, (const uint32_t *)input, 4, NULL, &built);
-  gmc_object_free(built);
-  return status;
-}
+MADE_AND_FREED(load_with_object_options, const gmc_object *, gmc_object_free,
+               gmc_object_load_mesh(GMC_TEST_DATA "/tetrahedron.obj", (const gmc_object_options *)input, &made))
+MADE_AND_FREED(object_from_vertices, const gmc_object *, gmc_object_free,
+               gmc_object_from_triangles((const double *)input, 4, TETRAHEDRON_FACES, 4, NULL, &made))
+MADE_AND_FREED(object_from_faces, const gmc_object *, gmc_object_free,
+               gmc_object_from_triangles(TETRAHEDRON, 4, (const uint32_t *)input, 4, NULL, &made))
 
 static void bad_object_input(void) {
   gmc_object_options options;
@@ -398,14 +380,8 @@ static void bad_object_input(void) {
 
 /* ---- Grippers ---- */
 
-static gmc_status load_with_gripper_options(const void *input, void *context) {
-  const gmc_gripper *loaded = NULL;
-  gmc_status status;
-  (void)context;
-  status = gmc_gripper_load_urdf(GMC_TEST_DATA "/box_gripper.urdf", (const gmc_gripper_options *)input, &loaded);
-  gmc_gripper_free(loaded);
-  return status;
-}
+MADE_AND_FREED(load_with_gripper_options, const gmc_gripper *, gmc_gripper_free,
+               gmc_gripper_load_urdf(GMC_TEST_DATA "/box_gripper.urdf", (const gmc_gripper_options *)input, &made))
 
 /* The box gripper's inline spec: one finger closing `left_joint` from 0.05 to 0. */
 static gmc_closing_joint closing_joint;
@@ -522,22 +498,10 @@ static void bad_gripper_input(void) {
 
 /* ---- Evaluators and demonstrations ---- */
 
-static gmc_status builtin_with_options(const void *input, void *context) {
-  const gmc_evaluator *evaluator = NULL;
-  gmc_status status;
-  (void)context;
-  status = gmc_evaluator_new_builtin(gripper, object, (const gmc_evaluator_options *)input, &evaluator);
-  gmc_evaluator_free(evaluator);
-  return status;
-}
-static gmc_status contact_callback_with_params(const void *input, void *context) {
-  const gmc_evaluator *evaluator = NULL;
-  gmc_status status;
-  status = gmc_evaluator_new_contact_callback((const gmc_contact_callback *)context, (const gmc_gws_params *)input,
-                                              &evaluator);
-  gmc_evaluator_free(evaluator);
-  return status;
-}
+MADE_AND_FREED(builtin_with_options, const gmc_evaluator *, gmc_evaluator_free,
+               gmc_evaluator_new_builtin(gripper, object, (const gmc_evaluator_options *)input, &made))
+MADE_AND_FREED(contact_callback_with_params, const gmc_evaluator *, gmc_evaluator_free,
+               gmc_evaluator_new_contact_callback((const gmc_contact_callback *)context, (const gmc_gws_params *)input, &made))
 /* The options were accepted when the search ran: INCOMPLETE (its one surface point gave no
  * demonstration) counts as accepted. */
 static gmc_status demonstrate_with_options(const void *input, void *context) {
@@ -693,13 +657,8 @@ static const gmc_pose DEMONSTRATIONS[2] = {
 static double learner_covariances[72];
 static gmc_learner_options small_learner_options;
 
-static gmc_status learner_with_options(const void *input, void *context) {
-  gmc_learner *learner = NULL;
-  gmc_status status = gmc_learner_new((const gmc_evaluator *)context, DEMONSTRATIONS, 2,
-                                      (const gmc_learner_options *)input, &learner);
-  gmc_learner_free(learner);
-  return status;
-}
+MADE_AND_FREED(learner_with_options, gmc_learner *, gmc_learner_free,
+               gmc_learner_new((const gmc_evaluator *)context, DEMONSTRATIONS, 2, (const gmc_learner_options *)input, &made))
 static gmc_status learner_with_covariances(const void *input, void *context) {
   gmc_learner_options options = small_learner_options;
   options.dart_covariances = (const double *)input;

@@ -15,7 +15,7 @@ use super::gmc_status;
 use super::gripper::gmc_gripper;
 use super::gws::{gmc_contact, gmc_gws_params, gws_error, read_gws_params};
 use super::object::gmc_object;
-use super::pointer::{Output, OutputArray, first_layout_size, read_sized, write_default};
+use super::pointer::{Output, OutputArray, first_layout_size, read_options, read_sized, write_default};
 use super::pose::{gmc_pose, read_pose};
 use super::shared::SharedHandle;
 use super::sized_output::SizedOutput;
@@ -219,6 +219,38 @@ pub struct gmc_quality_callback {
     pub destroy: Option<unsafe extern "C" fn(user_data: *mut c_void)>,
 }
 
+/// A caller's callback struct whose fields (a `struct_size`, pointers, optional functions) are
+/// all valid as zero bytes: 0, NULL, `None`.
+///
+/// # Safety
+/// Only for such structs: [`read_callback`] starts from all zero bytes.
+unsafe trait CallbackStruct: Copy {}
+
+// SAFETY: a u32, a pointer and two optional functions.
+unsafe impl CallbackStruct for gmc_contact_callback {}
+
+// SAFETY: a u32, a pointer and two optional functions.
+unsafe impl CallbackStruct for gmc_quality_callback {}
+
+/// Reads the caller's callback struct, argument `callback` (`minimum` its smallest
+/// `struct_size`), and the `evaluate` function that `evaluate_of` picks from it, refused when
+/// NULL.
+///
+/// # Safety
+/// `callback` is NULL or valid for reading its `struct_size` bytes.
+unsafe fn read_callback<C: CallbackStruct, E>(
+    callback: *const C,
+    minimum: usize,
+    evaluate_of: impl FnOnce(&C) -> Option<E>,
+) -> Result<(C, E), FfiError> {
+    // SAFETY: all zero bytes are a `C`, by the trait's contract.
+    let empty = unsafe { std::mem::zeroed() };
+    // SAFETY: per the caller's contract.
+    let callback = unsafe { read_sized(callback, empty, minimum, "callback") }?;
+    let evaluate = evaluate_of(&callback).ok_or_else(|| FfiError::null_pointer("callback->evaluate"))?;
+    Ok((callback, evaluate))
+}
+
 /// Hands an evaluator to C.
 fn into_evaluator_handle(evaluator: Arc<dyn GraspEvaluator>) -> *const gmc_evaluator {
     gmc_evaluator::into_handle(Arc::new(EvaluatorHandle { evaluator }))
@@ -261,19 +293,8 @@ pub unsafe extern "C" fn gmc_evaluator_new_builtin(
                 gmc_object::clone_arc(object, "object")?,
             )
         };
-        let raw = if options.is_null() {
-            gmc_evaluator_options::default()
-        } else {
-            // SAFETY: per the contract.
-            unsafe {
-                read_sized(
-                    options,
-                    gmc_evaluator_options::default(),
-                    EVALUATOR_OPTIONS_MINIMUM_SIZE,
-                    "options",
-                )
-            }?
-        };
+        // SAFETY: per the contract.
+        let raw = unsafe { read_options(options, EVALUATOR_OPTIONS_MINIMUM_SIZE) }?;
         // SAFETY: the nested params live inside the struct just read.
         let gws = unsafe { read_gws_params(&raw.gws, "options.gws") }?;
         let options = BuiltinOptions {
@@ -318,22 +339,8 @@ pub unsafe extern "C" fn gmc_evaluator_new_contact_callback(
     ffi_guard!({
         let out = Output::new(out, "out")?;
         // SAFETY: per the contract.
-        let callback = unsafe {
-            read_sized(
-                callback,
-                gmc_contact_callback {
-                    struct_size: 0,
-                    user_data: std::ptr::null_mut(),
-                    evaluate: None,
-                    destroy: None,
-                },
-                CONTACT_CALLBACK_MINIMUM_SIZE,
-                "callback",
-            )
-        }?;
-        let evaluate = callback
-            .evaluate
-            .ok_or_else(|| FfiError::null_pointer("callback->evaluate"))?;
+        let (callback, evaluate) =
+            unsafe { read_callback(callback, CONTACT_CALLBACK_MINIMUM_SIZE, |c| c.evaluate) }?;
         let gws = if params.is_null() {
             crate::quality::GwsParams::default()
         } else {
@@ -401,22 +408,8 @@ pub unsafe extern "C" fn gmc_evaluator_new_quality_callback(
     ffi_guard!({
         let out = Output::new(out, "out")?;
         // SAFETY: per the contract.
-        let callback = unsafe {
-            read_sized(
-                callback,
-                gmc_quality_callback {
-                    struct_size: 0,
-                    user_data: std::ptr::null_mut(),
-                    evaluate: None,
-                    destroy: None,
-                },
-                QUALITY_CALLBACK_MINIMUM_SIZE,
-                "callback",
-            )
-        }?;
-        let evaluate = callback
-            .evaluate
-            .ok_or_else(|| FfiError::null_pointer("callback->evaluate"))?;
+        let (callback, evaluate) =
+            unsafe { read_callback(callback, QUALITY_CALLBACK_MINIMUM_SIZE, |c| c.evaluate) }?;
         let foreign = Finalizer::new(callback.destroy, callback.user_data);
         let quality_of = move |grasp: &Pose| -> Result<f64, EvaluateError> {
             let grasp: gmc_pose = (*grasp).into();
@@ -768,19 +761,8 @@ pub unsafe extern "C" fn gmc_demonstrate_with_progress(
         // SAFETY: per the contract.
         let statistics =
             unsafe { SizedOutput::new(statistics, DEMONSTRATION_STATISTICS_MINIMUM_SIZE, "statistics") }?;
-        let raw = if options.is_null() {
-            gmc_demonstration_options::default()
-        } else {
-            // SAFETY: per the contract.
-            unsafe {
-                read_sized(
-                    options,
-                    gmc_demonstration_options::default(),
-                    DEMONSTRATION_OPTIONS_MINIMUM_SIZE,
-                    "options",
-                )
-            }?
-        };
+        // SAFETY: per the contract.
+        let raw = unsafe { read_options(options, DEMONSTRATION_OPTIONS_MINIMUM_SIZE) }?;
         let (options, seed) = demonstration_options(&raw)?;
         if capacity < options.count {
             return Err(FfiError::buffer_too_small(

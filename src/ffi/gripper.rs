@@ -7,7 +7,7 @@ use super::error::FfiError;
 use super::gmc_status;
 use super::object::write_mesh;
 use super::pointer::{
-    Output, first_layout_size, item_at, read_path, read_sized, read_slice, read_str, write_default,
+    Output, first_layout_size, item_at, read_options, read_path, read_slice, read_str, write_default,
     write_items, write_str,
 };
 use super::pose::gmc_pose;
@@ -300,19 +300,8 @@ pub unsafe extern "C" fn gmc_gripper_load_urdf(
         let out = Output::new(out, "out")?;
         // SAFETY: per the contract.
         let path = unsafe { read_path(path, "path") }?;
-        let options = if options.is_null() {
-            gmc_gripper_options::default()
-        } else {
-            // SAFETY: per the contract.
-            unsafe {
-                read_sized(
-                    options,
-                    gmc_gripper_options::default(),
-                    GRIPPER_OPTIONS_MINIMUM_SIZE,
-                    "options",
-                )
-            }?
-        };
+        // SAFETY: per the contract.
+        let options = unsafe { read_options(options, GRIPPER_OPTIONS_MINIMUM_SIZE) }?;
         // SAFETY: per the contract.
         let search_paths = unsafe {
             read_slice(

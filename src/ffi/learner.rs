@@ -11,7 +11,7 @@ use super::error::FfiError;
 use super::evaluator::{evaluate_error, gmc_evaluator};
 use super::gmc_status;
 use super::handle::{self, Exclusive};
-use super::pointer::{Output, first_layout_size, read_sized, read_slice, write_items};
+use super::pointer::{Output, first_layout_size, read_options, read_slice, write_default, write_items};
 use super::pose::{gmc_pose, read_pose};
 use super::sampler::{GMC_ALGORITHM_KAMELEON, GMC_ALGORITHM_RANDOM_WALK};
 use super::shared::SharedHandle;
@@ -275,12 +275,8 @@ impl Default for gmc_learner_options {
 #[unsafe(no_mangle)]
 #[must_use]
 pub unsafe extern "C" fn gmc_learner_options_default(out: *mut gmc_learner_options) -> gmc_status {
-    ffi_guard!({
-        let out = Output::new(out, "out")?;
-        // SAFETY: per the function's contract.
-        unsafe { out.write(gmc_learner_options::default()) };
-        Ok(())
-    })
+    // SAFETY: per the contract.
+    ffi_guard!({ unsafe { write_default(out, "out") } })
 }
 
 /// Creates a learner over `evaluator` from `count >= 1` demonstrated grasps (gripper frame in
@@ -366,19 +362,8 @@ pub unsafe extern "C" fn gmc_learner_new_with_progress(
                 unsafe { read_pose(pose, &format!("demonstrations[{index}]")) }
             })
             .collect::<Result<Vec<Pose>, _>>()?;
-        let raw = if options.is_null() {
-            gmc_learner_options::default()
-        } else {
-            // SAFETY: per the function's contract.
-            unsafe {
-                read_sized(
-                    options,
-                    gmc_learner_options::default(),
-                    OPTIONS_MINIMUM_SIZE,
-                    "options",
-                )
-            }?
-        };
+        // SAFETY: per the contract.
+        let raw = unsafe { read_options(options, OPTIONS_MINIMUM_SIZE) }?;
         // SAFETY: per the function's contract.
         let options = unsafe { learner_options(&raw, count) }?;
         let mut stopped_with = 0;

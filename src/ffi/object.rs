@@ -6,7 +6,7 @@ use std::sync::Arc;
 use super::error::FfiError;
 use super::gmc_status;
 use super::pointer::{
-    Output, OutputArray, first_layout_size, item_at, read_path, read_sized, read_slice, read_str,
+    Output, OutputArray, first_layout_size, item_at, read_options, read_path, read_slice, read_str,
     write_default, write_str,
 };
 use super::shared::SharedHandle;
@@ -71,19 +71,8 @@ pub struct gmc_object_info {
 const OBJECT_OPTIONS_MINIMUM_SIZE: usize = first_layout_size!(gmc_object_options, unit_scale);
 
 fn options_of(options: *const gmc_object_options) -> Result<ObjectOptions, FfiError> {
-    let raw = if options.is_null() {
-        gmc_object_options::default()
-    } else {
-        // SAFETY: the exported functions' contracts make `options` a filled struct.
-        unsafe {
-            read_sized(
-                options,
-                gmc_object_options::default(),
-                OBJECT_OPTIONS_MINIMUM_SIZE,
-                "options",
-            )
-        }?
-    };
+    // SAFETY: per the contract.
+    let raw = unsafe { read_options(options, OBJECT_OPTIONS_MINIMUM_SIZE) }?;
     Ok(ObjectOptions {
         unit_scale: raw.unit_scale,
     })

@@ -269,6 +269,22 @@ pub(crate) unsafe fn declared_size<T>(
     Ok(declared)
 }
 
+/// A caller's options struct, argument `options`, read as [`read_sized`] reads it over the
+/// defaults; the defaults for NULL.
+///
+/// # Safety
+/// `options` is NULL or valid for reading `struct_size` bytes.
+pub(crate) unsafe fn read_options<T: Copy + Default>(
+    options: *const T,
+    minimum: usize,
+) -> Result<T, FfiError> {
+    if options.is_null() {
+        return Ok(T::default());
+    }
+    // SAFETY: per the caller's contract.
+    unsafe { read_sized(options, T::default(), minimum, "options") }
+}
+
 /// A caller-filled struct that starts with `uint32_t struct_size`: the prefix the caller's
 /// header declared, over `defaults` for the fields it did not know. Sizes below `minimum`
 /// (the first published layout) are refused.

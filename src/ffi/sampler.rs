@@ -10,7 +10,7 @@ use super::callback::{CallbackFailed, CallbackLogDensity, Finalizer, LogDensityF
 use super::error::FfiError;
 use super::gmc_status;
 use super::handle::{self, Exclusive};
-use super::pointer::{Output, first_layout_size, read_sized, read_slice};
+use super::pointer::{Output, first_layout_size, read_options, read_sized, read_slice, write_default};
 use super::sized_output::SizedOutput;
 use crate::kernel::{GaussianKernel, Kernel};
 use crate::sampler::{
@@ -185,12 +185,8 @@ impl Default for gmc_sampler_options {
 #[unsafe(no_mangle)]
 #[must_use]
 pub unsafe extern "C" fn gmc_sampler_options_default(out: *mut gmc_sampler_options) -> gmc_status {
-    ffi_guard!({
-        let out = Output::new(out, "out")?;
-        // SAFETY: per the function's contract.
-        unsafe { out.write(gmc_sampler_options::default()) };
-        Ok(())
-    })
+    // SAFETY: per the contract.
+    ffi_guard!({ unsafe { write_default(out, "out") } })
 }
 
 /// Creates a chain over R^`dim` at `start` targeting the log density `target`; `options` may be
@@ -241,19 +237,8 @@ pub unsafe extern "C" fn gmc_sampler_new_euclidean(
         let evaluate: LogDensityFn = callback
             .evaluate
             .ok_or_else(|| FfiError::null_pointer("target.evaluate"))?;
-        let options = if options.is_null() {
-            gmc_sampler_options::default()
-        } else {
-            // SAFETY: per the function's contract.
-            unsafe {
-                read_sized(
-                    options,
-                    gmc_sampler_options::default(),
-                    OPTIONS_MINIMUM_SIZE,
-                    "options",
-                )
-            }?
-        };
+        // SAFETY: per the contract.
+        let options = unsafe { read_options(options, OPTIONS_MINIMUM_SIZE) }?;
         // SAFETY: per the function's contract, the option arrays are valid as documented.
         let (params, proposal_scale) = unsafe { sampler_params(dim, &options) }?;
         let sampler = EuclideanSampler::new(
