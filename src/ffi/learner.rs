@@ -13,7 +13,7 @@ use super::gmc_status;
 use super::handle::{self, Exclusive};
 use super::pointer::{Output, first_layout_size, read_options, read_slice, write_default, write_items};
 use super::pose::{gmc_pose, read_pose};
-use super::sampler::{GMC_ALGORITHM_KAMELEON, GMC_ALGORITHM_RANDOM_WALK};
+use super::sampler::{GMC_ALGORITHM_KAMELEON, GMC_ALGORITHM_RANDOM_WALK, unknown_algorithm};
 use super::shared::SharedHandle;
 use super::sized_output::SizedOutput;
 use crate::learner::{
@@ -682,15 +682,7 @@ unsafe fn learner_options(raw: &gmc_learner_options, count: usize) -> Result<Lea
     let algorithm = match raw.algorithm {
         GMC_ALGORITHM_KAMELEON => LearnerAlgorithm::Kameleon,
         GMC_ALGORITHM_RANDOM_WALK => LearnerAlgorithm::RandomWalk,
-        other => {
-            return Err(FfiError::invalid_argument(
-                "options.algorithm",
-                format!(
-                    "unknown value {other} (GMC_ALGORITHM_RANDOM_WALK = {GMC_ALGORITHM_RANDOM_WALK}, \
-                     GMC_ALGORITHM_KAMELEON = {GMC_ALGORITHM_KAMELEON})"
-                ),
-            ));
-        }
+        other => return Err(unknown_algorithm(other)),
     };
     let bias = match raw.bias {
         GMC_BIAS_IMPARTIAL => Bias::Impartial,

@@ -26,6 +26,18 @@ pub const GMC_ALGORITHM_RANDOM_WALK: u32 = 0;
 /// `gmc_sampler_options.algorithm`: MCMC Kameleon (the default).
 pub const GMC_ALGORITHM_KAMELEON: u32 = 1;
 
+/// The error for an `options.algorithm` that is neither `GMC_ALGORITHM_*` value, of the
+/// sampler's options or the learner's.
+pub(crate) fn unknown_algorithm(value: u32) -> FfiError {
+    FfiError::invalid_argument(
+        "options.algorithm",
+        format!(
+            "unknown value {value} (GMC_ALGORITHM_RANDOM_WALK = {GMC_ALGORITHM_RANDOM_WALK}, \
+             GMC_ALGORITHM_KAMELEON = {GMC_ALGORITHM_KAMELEON})"
+        ),
+    )
+}
+
 /// The noise γ of `gmc_sampler_options_default`.
 const DEFAULT_NOISE: f64 = 0.1;
 
@@ -400,15 +412,7 @@ unsafe fn sampler_params(
                 params,
             }
         }
-        other => {
-            return Err(FfiError::invalid_argument(
-                "options.algorithm",
-                format!(
-                    "unknown value {other} (GMC_ALGORITHM_RANDOM_WALK = {GMC_ALGORITHM_RANDOM_WALK}, \
-                     GMC_ALGORITHM_KAMELEON = {GMC_ALGORITHM_KAMELEON})"
-                ),
-            ));
-        }
+        other => return Err(unknown_algorithm(other)),
     };
     // SAFETY: forwarded contract.
     let darting = unsafe { darting_params(dim, options) }?;
