@@ -26,12 +26,14 @@
 //! together.
 
 use nalgebra::Vector3;
-use parry3d_f64::query::{self, ShapeCastOptions};
+use parry3d_f64::math::{Pose as ParryPose, Vector as ParryVector};
+use parry3d_f64::query::{self, DefaultQueryDispatcher, QueryDispatcher, ShapeCastOptions};
+use parry3d_f64::shape::SharedShape;
 
 use super::EvaluateError;
 use super::proximity::{self, geometry_error};
 use crate::geometry::{BoundingBox, to_parry_pose, to_parry_vector};
-use crate::gripper::{Gripper, JointKind, QueryShape, QueryShapes};
+use crate::gripper::{Gripper, JointKind, PieceQuery, QueryShape, QueryShapes};
 use crate::object::GraspObject;
 use crate::pose::Pose;
 
@@ -318,19 +320,21 @@ fn box_distance(bounds: &BoundingBox, point: &Vector3<f64>) -> f64 {
     outside.norm()
 }
 
-/// A lower bound of the gap between a placed shape and the object, exact below `reach`.
+/// A lower bound of the gap between a placed shape and the object, exact below `reach`;
+/// `nearest` as [`proximity::object_gap`] takes it.
 fn object_gap(
     shape: &QueryShape,
     pose: &Pose,
     object: &GraspObject,
     reach: f64,
+    nearest: &mut [u32],
 ) -> Result<f64, EvaluateError> {
     let centre = pose.transform_point(&shape.sphere_center);
     let bound = box_distance(object.bounds(), &centre) - shape.sphere_radius;
     if bound >= reach {
         return Ok(bound);
     }
-    proximity::object_gap(shape, pose, object, reach)
+    proximity::object_gap(shape, pose, object, reach, nearest)
 }
 
 /// A lower bound of the gap between a placed shape and an obstacle, exact below `reach`.
@@ -346,15 +350,92 @@ fn obstacle_gap(
     if bound >= reach {
         return Ok(bound);
     }
-    let contact = query::contact(
-        &to_parry_pose(pose),
-        shape.shape.as_ref(),
-        &to_parry_pose(&obstacle.pose),
-        obstacle.shape.shape.as_ref(),
-        reach,
-    )
-    .map_err(geometry_error)?;
-    Ok(contact.map_or(reach, |contact| contact.dist.max(0.0)))
+    if shape.pieces.is_empty() || obstacle.shape.pieces.is_empty() {
+        let contact = query::contact(
+            &to_parry_pose(pose),
+            shape.shape.as_ref(),
+            &to_parry_pose(&obstacle.pose),
+            obstacle.shape.shape.as_ref(),
+            reach,
+        )
+        .map_err(geometry_error)?;
+        return Ok(contact.map_or(reach, |contact| contact.dist.max(0.0)));
+    }
+    // Piece by piece, nearest bounding spheres first skipped when no nearer than the
+    // smallest gap found so far.
+    fn placed<'a>(
+        shape: &'a QueryShape,
+        pose: &Pose,
+    ) -> Vec<(ParryPose, &'a SharedShape, &'a PieceQuery, ParryVector)> {
+        let shape_pose = to_parry_pose(pose);
+        shape
+            .pieces
+            .iter()
+            .zip(&shape.piece_queries)
+            .map(|((piece_pose, piece), query)| {
+                let pose = shape_pose * *piece_pose;
+                (pose, piece, query, pose.transform_point(query.sphere_center))
+            })
+            .collect()
+    }
+    let (ours, theirs) = (placed(shape, pose), placed(obstacle.shape, &obstacle.pose));
+    let mut gap = reach;
+    for (pose, piece, query, centre) in &ours {
+        for (other_pose, other, other_query, other_centre) in &theirs {
+            let bound = (*centre - *other_centre).length() - query.sphere_radius - other_query.sphere_radius;
+            if bound >= gap {
+                continue;
+            }
+            let pose12 = pose.inv_mul(other_pose);
+            let contact =
+                match (&query.support, &other_query.support) {
+                    (Some(support), Some(other_support)) => {
+                        Some(query::details::contact_support_map_support_map(
+                            &pose12,
+                            &support.warm(),
+                            &other_support.warm(),
+                            gap,
+                        ))
+                    }
+                    (Some(support), None) => other
+                        .as_support_map()
+                        .filter(|_| other.as_ball().is_none())
+                        .map(|other_support| {
+                            query::details::contact_support_map_support_map(
+                                &pose12,
+                                &support.warm(),
+                                other_support,
+                                gap,
+                            )
+                        }),
+                    (None, Some(other_support)) => piece
+                        .as_support_map()
+                        .filter(|_| piece.as_ball().is_none())
+                        .map(|support| {
+                            query::details::contact_support_map_support_map(
+                                &pose12,
+                                support,
+                                &other_support.warm(),
+                                gap,
+                            )
+                        }),
+                    (None, None) => None,
+                };
+            let contact = match contact {
+                Some(contact) => contact,
+                None => DefaultQueryDispatcher
+                    .contact(&pose12, piece.as_ref(), other.as_ref(), gap)
+                    .map_err(geometry_error)?,
+            };
+            if let Some(contact) = contact {
+                gap = gap.min(contact.dist.max(0.0));
+                if gap == 0.0 {
+                    return Ok(0.0);
+                }
+            }
+        }
+    }
+    Ok(gap)
 }
 
 /// What is known of a closing finger's shape: the closure up to which it cannot touch
@@ -388,12 +469,18 @@ pub(crate) fn advancing_time_of_impact(
     // gap cut short never reads as a stop.
     let reach = |bound: f64| bound.max(2.0 * resolution.tolerance).min(resolution.reach);
     let mut poses = Vec::with_capacity(movers.len());
+    // The object triangle last found nearest to each piece of each mover.
+    let mut nearest_triangles: Vec<Vec<u32>> = movers
+        .iter()
+        .map(|mover| vec![u32::MAX; shapes.shapes()[mover.shape].pieces.len()])
+        .collect();
     // Mover `index` measured at closure `t` (links `links`, shapes `poses`) up to `limit`.
-    let measure = |index: usize, t: f64, links: &[Pose], poses: &[Pose], limit: f64| {
+    let mut measure = |index: usize, t: f64, links: &[Pose], poses: &[Pose], limit: f64| {
         let mover = &movers[index];
         let shape = &shapes.shapes()[mover.shape];
         let pose = &poses[index];
-        let mut nearest = (object_gap(shape, pose, object, limit)?, Stop::Object);
+        let gap = object_gap(shape, pose, object, limit, &mut nearest_triangles[index])?;
+        let mut nearest = (gap, Stop::Object);
         for obstacle in obstacles.iter().filter(|o| plan.is_tested(mover.shape, o.index)) {
             let obstacle_clearance = obstacle_gap(shape, pose, obstacle, reach(nearest.0))?;
             nearest = nearest.min_by_gap((obstacle_clearance, Stop::Gripper));

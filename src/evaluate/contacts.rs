@@ -53,7 +53,7 @@
 //! farthest along `k` directions spread evenly in the patch's tangent plane, half a step off
 //! its principal axis. They span the patch, so the torques they can resist are kept.
 
-use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
+use nalgebra::{Matrix2, Vector2, Vector3};
 use parry3d_f64::math::Vector;
 use parry3d_f64::query::TrackedContact;
 use parry3d_f64::shape::{PolygonalFeature, Shape};
@@ -206,13 +206,18 @@ fn nearest_in_cone(direction: &Vector3<f64>, generators: &[Vector3<f64>]) -> Vec
     for (i, a) in generators.iter().enumerate() {
         for (j, b) in generators.iter().enumerate().skip(i + 1) {
             for c in generators.iter().skip(j + 1) {
-                let basis = Matrix3::from_columns(&[*a, *b, *c]);
-                if basis.determinant().abs() < 1e-9 {
+                // The weights of `direction` in the basis a, b, c by Cramer's rule.
+                let across = b.cross(c);
+                let determinant = a.dot(&across);
+                if determinant.abs() < 1e-9 {
                     continue;
                 }
-                if let Some(weights) = basis.lu().solve(direction)
-                    && weights.iter().all(|w| *w >= 0.0)
-                {
+                let weights = [
+                    direction.dot(&across),
+                    a.dot(&direction.cross(c)),
+                    a.dot(&b.cross(direction)),
+                ];
+                if weights.iter().all(|w| *w / determinant >= 0.0) {
                     return *direction;
                 }
             }
@@ -490,7 +495,7 @@ pub(crate) fn representative_contacts(contacts: &[TouchingPoint], count: usize) 
 mod tests {
     use super::*;
     use crate::geometry::{TriangleMesh, from_parry_vector, to_parry_pose, to_parry_vector};
-    use crate::gripper::ShapeRepresentation;
+    use crate::gripper::{PieceQuery, ShapeRepresentation};
     use crate::object::ObjectOptions;
     use nalgebra::UnitQuaternion;
     use parry3d_f64::shape::{Compound, ConvexPolyhedron, Cuboid, SharedShape};
@@ -540,6 +545,7 @@ mod tests {
             origin: Pose::identity(),
             shape: SharedShape::new(Compound::new(pieces.clone())),
             representation: ShapeRepresentation::ConvexDecomposition,
+            piece_queries: pieces.iter().map(|(_, piece)| PieceQuery::new(piece)).collect(),
             pieces,
             surface_point: Vector3::zeros(),
             sphere_center: Vector3::zeros(),
@@ -547,6 +553,7 @@ mod tests {
         };
         let as_one_shape = QueryShape {
             pieces: Vec::new(),
+            piece_queries: Vec::new(),
             ..finger.clone()
         };
         let edge = 0.02 * 2f64.sqrt();

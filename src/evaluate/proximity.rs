@@ -8,13 +8,16 @@
 //! box in the object frame or in the piece's own frame, so only the few triangles right at the
 //! piece reach the exact convex–triangle query, which stops as soon as the answer is known. A
 //! gap is found by walking the tree nearest node first, skipping what lies no nearer than the
-//! smallest gap found so far; a linear cast tries the triangles in the order the moving box
-//! reaches them and stops at the first it cannot reach before the first impact found; contact
-//! manifolds are computed only for the triangles within the contact prediction of a piece's
-//! box. A shape without convex pieces (an exact link mesh) goes to parry's mesh query as it is.
+//! smallest gap found so far (from the start, the gap to the triangle nearest at the caller's
+//! previous pose); a linear cast walks the tree in the order the moving box reaches its nodes
+//! and skips what it cannot reach before the first impact found; contact manifolds are
+//! computed only for the triangles within the contact prediction of a piece's box. Pieces with
+//! a vertex graph ([`PieceQuery`](crate::gripper::PieceQuery)) give GJK its support points by
+//! climbing it. A shape without convex pieces (an exact link mesh) goes to parry's mesh query
+//! as it is.
 
 use nalgebra::Vector3;
-use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
+use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::math::{Matrix, Pose as ParryPose, Vector};
 use parry3d_f64::query::details::NormalConstraints;
 use parry3d_f64::query::{
@@ -23,7 +26,7 @@ use parry3d_f64::query::{
 use parry3d_f64::shape::{Shape, Triangle};
 
 use super::EvaluateError;
-use crate::geometry::{to_parry_pose, to_parry_vector};
+use crate::geometry::{HullSupport, to_parry_pose, to_parry_vector};
 use crate::gripper::QueryShape;
 use crate::object::GraspObject;
 use crate::pose::Pose;
@@ -36,6 +39,8 @@ pub(crate) fn geometry_error(unsupported: impl std::fmt::Debug) -> EvaluateError
 /// box, or that box swept by a motion) and what the box tests need.
 struct PlacedPiece<'a> {
     piece: &'a dyn Shape,
+    /// Its vertex graph for climbing support points, if it has one.
+    support: Option<&'a HullSupport>,
     /// From the piece's frame to the object frame.
     pose: ParryPose,
     /// From the object frame to the piece's frame.
@@ -49,10 +54,16 @@ struct PlacedPiece<'a> {
 }
 
 impl<'a> PlacedPiece<'a> {
-    fn new(piece: &'a dyn Shape, pose: ParryPose, local_box: Aabb) -> PlacedPiece<'a> {
+    fn new(
+        piece: &'a dyn Shape,
+        support: Option<&'a HullSupport>,
+        pose: ParryPose,
+        local_box: Aabb,
+    ) -> PlacedPiece<'a> {
         let to_local = pose.inverse();
         PlacedPiece {
             piece,
+            support,
             pose,
             to_local,
             abs_to_local: Matrix::from_quat(to_local.rotation).abs(),
@@ -63,12 +74,16 @@ impl<'a> PlacedPiece<'a> {
 
     /// A lower bound of the distance from the box to `world` (a box in the object frame): the
     /// larger of their distances in the object frame and in the piece's frame (0 when they
-    /// meet in both).
-    fn box_gap(&self, world: &Aabb) -> f64 {
+    /// meet in both), or only the first when it exceeds `limit`.
+    fn box_gap(&self, world: &Aabb, limit: f64) -> f64 {
+        let in_object_frame = box_distance(&self.world_box, world);
+        if in_object_frame > limit {
+            return in_object_frame;
+        }
         let centre = self.to_local.transform_point(world.center());
         let half = self.abs_to_local * world.half_extents();
         let in_piece_frame = Aabb::new(centre - half, centre + half);
-        box_distance(&self.world_box, world).max(box_distance(&self.local_box, &in_piece_frame))
+        in_object_frame.max(box_distance(&self.local_box, &in_piece_frame))
     }
 
     /// A lower bound of the distance from the box to `triangle` (object frame): the distance
@@ -94,7 +109,7 @@ fn candidates<'a>(
 ) -> impl Iterator<Item = (u32, Triangle)> + 'a {
     let mesh = object.trimesh();
     mesh.bvh()
-        .leaves(move |node| piece.box_gap(&node.aabb()) <= margin)
+        .leaves(move |node| piece.box_gap(&node.aabb(), margin) <= margin)
         .map(|index| (index, mesh.triangle(index)))
         .filter(move |(_, triangle)| piece.triangle_gap(triangle) <= margin)
 }
@@ -102,9 +117,18 @@ fn candidates<'a>(
 /// Each convex piece of `shape` placed at `pose` (object frame), with its local box.
 fn placed_pieces<'a>(shape: &'a QueryShape, pose: &Pose) -> impl Iterator<Item = PlacedPiece<'a>> + 'a {
     let placed = to_parry_pose(pose);
-    shape.pieces.iter().map(move |(piece_pose, piece)| {
-        PlacedPiece::new(piece.as_ref(), placed * *piece_pose, piece.compute_local_aabb())
-    })
+    shape
+        .pieces
+        .iter()
+        .zip(&shape.piece_queries)
+        .map(move |((piece_pose, piece), query)| {
+            PlacedPiece::new(
+                piece.as_ref(),
+                query.support.as_deref(),
+                placed * *piece_pose,
+                query.local_box,
+            )
+        })
 }
 
 /// Whether `shape` at `pose` (object frame) intersects the object's surface.
@@ -137,11 +161,16 @@ pub(crate) fn intersects_object(
 
 /// The gap between `shape` at `pose` and the object's surface when it is below `reach`, else
 /// `reach` (0 when they touch or overlap).
+///
+/// `nearest[i]` is the object triangle last found nearest to piece `i` (a shape's successive
+/// poses while a finger closes keep the same triangles near), `u32::MAX` when none: its gap
+/// bounds the tree walk from the start, and the triangle found nearest is written back.
 pub(crate) fn object_gap(
     shape: &QueryShape,
     pose: &Pose,
     object: &GraspObject,
     reach: f64,
+    nearest: &mut [u32],
 ) -> Result<f64, EvaluateError> {
     if shape.pieces.is_empty() {
         let contact = query::contact(
@@ -157,38 +186,65 @@ pub(crate) fn object_gap(
     let mut gap = reach;
     let failure = std::cell::Cell::new(None);
     let mesh = object.trimesh();
-    for piece in placed_pieces(shape, pose) {
-        // The tree's nodes nearest the piece first; a node or triangle no nearer than the
-        // smallest gap found so far is skipped.
-        let nearest = mesh.bvh().find_best(
-            gap,
-            |node, _| piece.box_gap(&node.aabb()),
-            |index, best| {
-                let triangle = mesh.triangle(index);
-                if piece.triangle_gap(&triangle) >= best {
-                    return None;
+    for (piece, nearest) in placed_pieces(shape, pose).zip(nearest.iter_mut()) {
+        let climbing = piece.support.map(HullSupport::warm);
+        // The gap to triangle `index` when it is below `best`.
+        let triangle_gap = |index: u32, best: f64| {
+            let triangle = mesh.triangle(index);
+            if piece.triangle_gap(&triangle) >= best {
+                return None;
+            }
+            let contact = match &climbing {
+                Some(support) => Ok(query::details::contact_support_map_support_map(
+                    &piece.to_local,
+                    support,
+                    &triangle,
+                    best,
+                )),
+                None => query::contact(&piece.pose, piece.piece, &ParryPose::IDENTITY, &triangle, best),
+            };
+            match contact {
+                Ok(contact) => contact.map(|contact| contact.dist.max(0.0)),
+                Err(unsupported) => {
+                    failure.set(Some(geometry_error(unsupported)));
+                    None
                 }
-                match query::contact(&piece.pose, piece.piece, &ParryPose::IDENTITY, &triangle, best) {
-                    Ok(contact) => contact.map(|contact| contact.dist.max(0.0)),
-                    Err(unsupported) => {
-                        failure.set(Some(geometry_error(unsupported)));
-                        None
-                    }
-                }
-            },
+            }
+        };
+        // The last nearest triangle's gap bounds the walk; the tree's nodes nearest the piece
+        // come first, and a node or triangle no nearer than the smallest gap found so far is
+        // skipped.
+        let hinted = (*nearest != u32::MAX)
+            .then(|| triangle_gap(*nearest, gap))
+            .flatten()
+            .filter(|&hinted| hinted < gap);
+        let bound = hinted.unwrap_or(gap);
+        let walked = mesh.bvh().find_best(
+            bound,
+            |node, best| piece.box_gap(&node.aabb(), best),
+            |index, best| triangle_gap(index, best),
         );
         if let Some(error) = failure.take() {
             return Err(error);
         }
-        if let Some((_, nearer)) = nearest {
-            gap = nearer;
-            if gap == 0.0 {
-                return Ok(0.0);
+        match (walked, hinted) {
+            (Some((index, nearer)), _) => {
+                gap = nearer;
+                *nearest = index;
             }
+            (None, Some(hinted)) => gap = hinted,
+            (None, None) => {}
+        }
+        if gap == 0.0 {
+            return Ok(0.0);
         }
     }
     Ok(gap)
 }
+
+/// Just above the latest time of impact a cast looks for (1): the bound of the tree walk,
+/// which keeps what it finds strictly below its bound.
+const LATEST_IMPACT: f64 = 1.0 + f64::EPSILON;
 
 /// The first time `t ∈ [0, 1]` at which `shape`, moving from `start` (object frame) by
 /// `travel` in a straight line, touches the object's surface, if it does.
@@ -227,42 +283,69 @@ pub(crate) fn object_impact(
         return cast(&to_parry_pose(start), shape.shape.as_ref(), object.trimesh(), 1.0);
     }
     let mut first: Option<f64> = None;
+    let failure = std::cell::Cell::new(None);
     let mesh = object.trimesh();
-    let mut reached: Vec<(f64, Triangle)> = Vec::new();
     for piece in placed_pieces(shape, start) {
         let local_travel = piece.to_local.rotation * velocity;
-        let swept = PlacedPiece::new(
-            piece.piece,
-            piece.pose,
-            piece.local_box.merged(&Aabb::new(
-                piece.local_box.mins + local_travel,
-                piece.local_box.maxs + local_travel,
-            )),
+        let climbing = piece.support.map(HullSupport::warm);
+        // The tree's nodes in the order the moving box reaches them (the time it first meets a
+        // node's box, in the object frame and in the piece's, is a lower bound of the times of
+        // impact inside it): a node or triangle the box cannot reach before the first impact
+        // found is skipped.
+        let entry = |world: &Aabb, best: f64| {
+            let Some(in_object_frame) =
+                sweep_entry(&piece.world_box, velocity, world).filter(|&entry| entry < best)
+            else {
+                return f64::MAX;
+            };
+            let centre = piece.to_local.transform_point(world.center());
+            let half = piece.abs_to_local * world.half_extents();
+            let in_piece_frame = Aabb::new(centre - half, centre + half);
+            sweep_entry(&piece.local_box, local_travel, &in_piece_frame)
+                .map_or(f64::MAX, |entry| entry.max(in_object_frame))
+        };
+        let before = first.unwrap_or(LATEST_IMPACT);
+        let hit = mesh.bvh().find_best(
+            before,
+            |node, best| entry(&node.aabb(), best),
+            |index, best| {
+                let triangle = mesh.triangle(index);
+                let corners =
+                    [triangle.a, triangle.b, triangle.c].map(|corner| piece.to_local.transform_point(corner));
+                let reached = sweep_entry(&piece.local_box, local_travel, &Aabb::from_points(corners))?;
+                if reached >= best {
+                    return None;
+                }
+                let before = best.min(1.0);
+                let time = match &climbing {
+                    // The triangle as seen from the piece, moving towards it.
+                    Some(support) => Ok(query::details::cast_shapes_support_map_support_map(
+                        &piece.to_local,
+                        -local_travel,
+                        support,
+                        &triangle,
+                        ShapeCastOptions {
+                            max_time_of_impact: before,
+                            ..options
+                        },
+                    )
+                    .map(|hit| hit.time_of_impact)),
+                    None => cast(&piece.pose, piece.piece, &triangle, before),
+                };
+                match time {
+                    Ok(time) => time,
+                    Err(error) => {
+                        failure.set(Some(error));
+                        None
+                    }
+                }
+            },
         );
-        // The triangles the moving box reaches, by the time it first reaches their boxes: a
-        // lower bound of their times of impact, so that the cast stops at the first triangle
-        // that cannot be hit before the first impact found.
-        reached.clear();
-        reached.extend(
-            mesh.bvh()
-                .leaves(|node| swept.box_gap(&node.aabb()) <= 0.0)
-                .filter_map(|index| {
-                    let triangle = mesh.triangle(index);
-                    let corners = [triangle.a, triangle.b, triangle.c]
-                        .map(|corner| piece.to_local.transform_point(corner));
-                    let entry = sweep_entry(&piece.local_box, local_travel, &Aabb::from_points(corners))?;
-                    Some((entry, triangle))
-                }),
-        );
-        reached.sort_by(|a, b| a.0.total_cmp(&b.0));
-        for (entry, triangle) in &reached {
-            let before = first.unwrap_or(1.0);
-            if *entry > before {
-                break;
-            }
-            if let Some(time) = cast(&piece.pose, piece.piece, triangle, before)? {
-                first = Some(first.map_or(time, |earlier| earlier.min(time)));
-            }
+        if let Some(error) = failure.take() {
+            return Err(error);
+        }
+        if let Some((_, time)) = hit {
+            first = Some(first.map_or(time, |earlier: f64| earlier.min(time)));
         }
     }
     Ok(first)

@@ -5,6 +5,7 @@
 mod convert;
 mod error;
 mod guard;
+mod hull_support;
 mod load;
 mod mesh;
 mod properties;
@@ -14,6 +15,7 @@ pub use convert::{from_parry_pose, from_parry_vector, to_parry_pose, to_parry_ve
 pub use error::{MeshError, MeshErrorKind};
 pub use guard::MAX_XML_DEPTH;
 pub(crate) use guard::check_xml_nesting;
+pub use hull_support::{HullSupport, WarmHullSupport};
 pub use load::{MAX_MESH_FILE_BYTES, MeshFormat};
 pub use mesh::TriangleMesh;
 pub use properties::{BoundingBox, Topology};

@@ -14,17 +14,21 @@
 //! on its rounded parts. Each hull and each decomposition piece is therefore simplified to the
 //! hull of a subset of its vertices that leaves none of them farther than
 //! [`HULL_SIMPLIFICATION_TOLERANCE`] outside: the simplified piece lies inside the piece and
-//! its surface within that distance of the piece's.
+//! its surface within that distance of the piece's. A piece still of many vertices keeps its
+//! vertex graph ([`PieceQuery`]), on which the evaluator's gap and cast queries climb to
+//! support points rather than scan for them.
 
 use std::ops::Range;
+use std::sync::Arc;
 
 use nalgebra::Vector3;
+use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::math::{Pose as ParryPose, Vector as ParryVector};
 use parry3d_f64::query::PointQuery;
 use parry3d_f64::shape::{ConvexPolyhedron, SharedShape, TriMesh};
 
 use super::model::{CollisionGeometry, GripperModel};
-use crate::geometry::from_parry_vector;
+use crate::geometry::{HullSupport, from_parry_vector};
 use crate::pose::Pose;
 
 /// The largest distance from a link mesh's convex hull to the mesh for which the hull stands
@@ -38,7 +42,8 @@ pub const HULL_SAMPLE_SPACING: f64 = 5e-4;
 /// The largest distance of a convex piece's vertex outside its simplified hull (metres).
 pub const HULL_SIMPLIFICATION_TOLERANCE: f64 = 2e-4;
 
-/// Convex pieces with at most this many vertices are kept as they are.
+/// Convex pieces with at most this many vertices are kept as they are, and their support
+/// points found by scanning their vertices.
 const SIMPLE_PIECE_VERTICES: usize = 24;
 
 /// The most sample points along a hull triangle's edge, whatever its length.
@@ -71,6 +76,8 @@ pub struct QueryShape {
     /// The convex pieces of `shape` with their poses in its frame (one for a primitive or a
     /// hull); empty for a mesh.
     pub pieces: Vec<(ParryPose, SharedShape)>,
+    /// What the queries of each piece of `pieces` need, index for index.
+    pub piece_queries: Vec<PieceQuery>,
     /// A point of the shape (on its surface), in the shape's frame.
     pub surface_point: Vector3<f64>,
     /// The centre of a sphere that contains the shape, in the shape's frame.
@@ -88,6 +95,37 @@ impl std::fmt::Debug for QueryShape {
             .field("sphere_center", &self.sphere_center)
             .field("sphere_radius", &self.sphere_radius)
             .finish_non_exhaustive()
+    }
+}
+
+/// What the queries of one convex piece of a [`QueryShape`] need, computed once: its box and
+/// bounding sphere (in its own frame), and for a convex polyhedron of more than a few vertices
+/// its vertex graph, for support points found by climbing it rather than by scanning them.
+#[derive(Clone, Debug)]
+pub struct PieceQuery {
+    /// The piece's bounding box in its own frame.
+    pub local_box: Aabb,
+    /// The centre of a sphere that contains the piece, in its own frame.
+    pub sphere_center: ParryVector,
+    /// The radius of that sphere.
+    pub sphere_radius: f64,
+    /// The vertex graph of a polyhedron piece of many vertices.
+    pub support: Option<Arc<HullSupport>>,
+}
+
+impl PieceQuery {
+    /// What the queries of `piece` need.
+    pub fn new(piece: &SharedShape) -> PieceQuery {
+        let sphere = piece.compute_local_bounding_sphere();
+        PieceQuery {
+            local_box: piece.compute_local_aabb(),
+            sphere_center: sphere.center(),
+            sphere_radius: sphere.radius(),
+            support: piece
+                .as_convex_polyhedron()
+                .filter(|polyhedron| polyhedron.points().len() > SIMPLE_PIECE_VERTICES)
+                .map(|polyhedron| Arc::new(HullSupport::new(polyhedron))),
+        }
     }
 }
 
@@ -125,6 +163,7 @@ impl QueryShapes {
                         vec![(ParryPose::IDENTITY, shape.clone())]
                     }
                 };
+                let piece_queries = pieces.iter().map(|(_, piece)| PieceQuery::new(piece)).collect();
                 let surface_point = match (pieces.first(), shape.as_trimesh()) {
                     (Some((piece_pose, piece)), _) => piece.as_support_map().map(|support| {
                         piece_pose.transform_point(support.local_support_point(ParryVector::X))
@@ -138,6 +177,7 @@ impl QueryShapes {
                     origin: collision.origin,
                     surface_point: from_parry_vector(surface_point),
                     pieces,
+                    piece_queries,
                     sphere_center: from_parry_vector(sphere.center()),
                     sphere_radius: sphere.radius(),
                     shape,

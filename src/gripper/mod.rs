@@ -9,7 +9,9 @@ mod model;
 mod spec;
 mod urdf;
 
-pub use collision::{HULL_SAMPLE_SPACING, HULL_TOLERANCE, QueryShape, QueryShapes, ShapeRepresentation};
+pub use collision::{
+    HULL_SAMPLE_SPACING, HULL_TOLERANCE, PieceQuery, QueryShape, QueryShapes, ShapeRepresentation,
+};
 pub use error::{GripperError, GripperErrorKind};
 pub use hand::{ApproachReach, Finger, Gripper};
 pub use model::{CollisionGeometry, CollisionShape, GripperModel, Joint, JointKind, Link, Mimic};
