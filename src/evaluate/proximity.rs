@@ -222,7 +222,7 @@ pub(crate) fn object_gap(
         let walked = mesh.bvh().find_best(
             bound,
             |node, best| piece.box_gap(&node.aabb(), best),
-            |index, best| triangle_gap(index, best),
+            triangle_gap,
         );
         if let Some(error) = failure.take() {
             return Err(error);
