@@ -28,11 +28,11 @@
 use nalgebra::Vector3;
 use parry3d_f64::math::{Pose as ParryPose, Vector as ParryVector};
 use parry3d_f64::query::{self, DefaultQueryDispatcher, QueryDispatcher, ShapeCastOptions};
-use parry3d_f64::shape::SharedShape;
+use parry3d_f64::shape::{SharedShape, SupportMap};
 
 use super::EvaluateError;
 use super::proximity::{self, geometry_error};
-use crate::geometry::{BoundingBox, to_parry_pose, to_parry_vector};
+use crate::geometry::{BoundingBox, HullSupport, WarmHullSupport, to_parry_pose, to_parry_vector};
 use crate::gripper::{Gripper, JointKind, PieceQuery, QueryShape, QueryShapes};
 use crate::object::GraspObject;
 use crate::pose::Pose;
@@ -361,8 +361,8 @@ fn obstacle_gap(
         .map_err(geometry_error)?;
         return Ok(contact.map_or(reach, |contact| contact.dist.max(0.0)));
     }
-    // Piece by piece, nearest bounding spheres first skipped when no nearer than the
-    // smallest gap found so far.
+    // Piece by piece; a pair whose bounding spheres lie no nearer than the smallest gap found
+    // so far is skipped.
     fn placed<'a>(
         shape: &'a QueryShape,
         pose: &Pose,
@@ -387,43 +387,17 @@ fn obstacle_gap(
                 continue;
             }
             let pose12 = pose.inv_mul(other_pose);
-            let contact =
-                match (&query.support, &other_query.support) {
-                    (Some(support), Some(other_support)) => {
-                        Some(query::details::contact_support_map_support_map(
-                            &pose12,
-                            &support.warm(),
-                            &other_support.warm(),
-                            gap,
-                        ))
-                    }
-                    (Some(support), None) => other
-                        .as_support_map()
-                        .filter(|_| other.as_ball().is_none())
-                        .map(|other_support| {
-                            query::details::contact_support_map_support_map(
-                                &pose12,
-                                &support.warm(),
-                                other_support,
-                                gap,
-                            )
-                        }),
-                    (None, Some(other_support)) => piece
-                        .as_support_map()
-                        .filter(|_| piece.as_ball().is_none())
-                        .map(|support| {
-                            query::details::contact_support_map_support_map(
-                                &pose12,
-                                support,
-                                &other_support.warm(),
-                                gap,
-                            )
-                        }),
-                    (None, None) => None,
-                };
-            let contact = match contact {
-                Some(contact) => contact,
-                None => DefaultQueryDispatcher
+            let (warm, other_warm) = (
+                query.support.as_deref().map(HullSupport::warm),
+                other_query.support.as_deref().map(HullSupport::warm),
+            );
+            // GJK with the climbing support points where a piece has them; parry's own
+            // dispatch (exact for balls, boxes against boxes) for the other pairs.
+            let contact = match (gjk_support(piece, &warm), gjk_support(other, &other_warm)) {
+                (Some(support), Some(other_support)) if warm.is_some() || other_warm.is_some() => {
+                    query::details::contact_support_map_support_map(&pose12, support, other_support, gap)
+                }
+                _ => DefaultQueryDispatcher
                     .contact(&pose12, piece.as_ref(), other.as_ref(), gap)
                     .map_err(geometry_error)?,
             };
@@ -436,6 +410,19 @@ fn obstacle_gap(
         }
     }
     Ok(gap)
+}
+
+/// The support map GJK takes for `piece`: its climbing one when it has one (`warm`), else
+/// parry's, but none for a ball (parry's dispatch measures a ball exactly).
+fn gjk_support<'a>(
+    piece: &'a SharedShape,
+    warm: &'a Option<WarmHullSupport<'_>>,
+) -> Option<&'a dyn SupportMap> {
+    match warm {
+        Some(warm) => Some(warm),
+        None if piece.as_ball().is_none() => piece.as_support_map(),
+        None => None,
+    }
 }
 
 /// What is known of a closing finger's shape: the closure up to which it cannot touch
