@@ -26,8 +26,7 @@
 //! together.
 
 use nalgebra::Vector3;
-use parry3d_f64::math::{Pose as ParryPose, Vector as ParryVector};
-use parry3d_f64::query::{self, DefaultQueryDispatcher, QueryDispatcher, ShapeCastOptions};
+use parry3d_f64::query::{self, ShapeCastOptions};
 use parry3d_f64::shape::{SharedShape, SupportMap};
 
 use super::EvaluateError;
@@ -350,66 +349,46 @@ fn obstacle_gap(
     if bound >= reach {
         return Ok(bound);
     }
-    if shape.pieces.is_empty() || obstacle.shape.pieces.is_empty() {
-        let contact = query::contact(
-            &to_parry_pose(pose),
-            shape.shape.as_ref(),
-            &to_parry_pose(&obstacle.pose),
-            obstacle.shape.shape.as_ref(),
-            reach,
-        )
-        .map_err(geometry_error)?;
-        return Ok(contact.map_or(reach, |contact| contact.dist.max(0.0)));
-    }
-    // Piece by piece; a pair whose bounding spheres lie no nearer than the smallest gap found
-    // so far is skipped.
-    fn placed<'a>(
-        shape: &'a QueryShape,
-        pose: &Pose,
-    ) -> Vec<(ParryPose, &'a SharedShape, &'a PieceQuery, ParryVector)> {
-        let shape_pose = to_parry_pose(pose);
-        shape
-            .pieces
-            .iter()
-            .zip(&shape.piece_queries)
-            .map(|((piece_pose, piece), query)| {
-                let pose = shape_pose * *piece_pose;
-                (pose, piece, query, pose.transform_point(query.sphere_center))
-            })
-            .collect()
-    }
-    let (ours, theirs) = (placed(shape, pose), placed(obstacle.shape, &obstacle.pose));
-    let mut gap = reach;
-    for (pose, piece, query, centre) in &ours {
-        for (other_pose, other, other_query, other_centre) in &theirs {
-            let bound = (*centre - *other_centre).length() - query.sphere_radius - other_query.sphere_radius;
-            if bound >= gap {
-                continue;
-            }
-            let pose12 = pose.inv_mul(other_pose);
-            let (warm, other_warm) = (
-                query.support.as_deref().map(HullSupport::warm),
-                other_query.support.as_deref().map(HullSupport::warm),
-            );
-            // GJK with the climbing support points where a piece has them; parry's own
-            // dispatch (exact for balls, boxes against boxes) for the other pairs.
-            let contact = match (gjk_support(piece, &warm), gjk_support(other, &other_warm)) {
-                (Some(support), Some(other_support)) if warm.is_some() || other_warm.is_some() => {
-                    query::details::contact_support_map_support_map(&pose12, support, other_support, gap)
-                }
-                _ => DefaultQueryDispatcher
-                    .contact(&pose12, piece.as_ref(), other.as_ref(), gap)
-                    .map_err(geometry_error)?,
-            };
-            if let Some(contact) = contact {
-                gap = gap.min(contact.dist.max(0.0));
-                if gap == 0.0 {
-                    return Ok(0.0);
-                }
-            }
+    // Two convex shapes, one of many vertices: GJK with the climbing support points. Anything
+    // else (a mesh, a convex decomposition, whose pieces parry's composite query prunes by
+    // their boxes) through parry's dispatch.
+    if let (
+        [(piece_pose, piece)],
+        [(other_pose, other)],
+        [PieceQuery { support, .. }],
+        [
+            PieceQuery {
+                support: other_support,
+                ..
+            },
+        ],
+    ) = (
+        shape.pieces.as_slice(),
+        obstacle.shape.pieces.as_slice(),
+        shape.piece_queries.as_slice(),
+        obstacle.shape.piece_queries.as_slice(),
+    ) && (support.is_some() || other_support.is_some())
+    {
+        let (warm, other_warm) = (
+            support.as_deref().map(HullSupport::warm),
+            other_support.as_deref().map(HullSupport::warm),
+        );
+        if let (Some(a), Some(b)) = (gjk_support(piece, &warm), gjk_support(other, &other_warm)) {
+            let pose12 =
+                (to_parry_pose(pose) * *piece_pose).inv_mul(&(to_parry_pose(&obstacle.pose) * *other_pose));
+            let contact = query::details::contact_support_map_support_map(&pose12, a, b, reach);
+            return Ok(contact.map_or(reach, |contact| contact.dist.max(0.0)));
         }
     }
-    Ok(gap)
+    let contact = query::contact(
+        &to_parry_pose(pose),
+        shape.shape.as_ref(),
+        &to_parry_pose(&obstacle.pose),
+        obstacle.shape.shape.as_ref(),
+        reach,
+    )
+    .map_err(geometry_error)?;
+    Ok(contact.map_or(reach, |contact| contact.dist.max(0.0)))
 }
 
 /// The support map GJK takes for `piece`: its climbing one when it has one (`warm`), else
