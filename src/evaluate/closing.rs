@@ -27,11 +27,12 @@
 
 use nalgebra::Vector3;
 use parry3d_f64::query::{self, ShapeCastOptions};
+use parry3d_f64::shape::{SharedShape, SupportMap};
 
 use super::EvaluateError;
 use super::proximity::{self, geometry_error};
-use crate::geometry::{BoundingBox, to_parry_pose, to_parry_vector};
-use crate::gripper::{Gripper, JointKind, QueryShape, QueryShapes};
+use crate::geometry::{BoundingBox, HullSupport, WarmHullSupport, to_parry_pose, to_parry_vector};
+use crate::gripper::{Gripper, JointKind, PieceQuery, QueryShape, QueryShapes};
 use crate::object::GraspObject;
 use crate::pose::Pose;
 
@@ -318,19 +319,21 @@ fn box_distance(bounds: &BoundingBox, point: &Vector3<f64>) -> f64 {
     outside.norm()
 }
 
-/// A lower bound of the gap between a placed shape and the object, exact below `reach`.
+/// A lower bound of the gap between a placed shape and the object, exact below `reach`;
+/// `nearest` as [`proximity::object_gap`] takes it.
 fn object_gap(
     shape: &QueryShape,
     pose: &Pose,
     object: &GraspObject,
     reach: f64,
+    nearest: &mut [u32],
 ) -> Result<f64, EvaluateError> {
     let centre = pose.transform_point(&shape.sphere_center);
     let bound = box_distance(object.bounds(), &centre) - shape.sphere_radius;
     if bound >= reach {
         return Ok(bound);
     }
-    proximity::object_gap(shape, pose, object, reach)
+    proximity::object_gap(shape, pose, object, reach, nearest)
 }
 
 /// A lower bound of the gap between a placed shape and an obstacle, exact below `reach`.
@@ -346,6 +349,37 @@ fn obstacle_gap(
     if bound >= reach {
         return Ok(bound);
     }
+    // Two convex shapes, one of many vertices: GJK with the climbing support points. Anything
+    // else (a mesh, a convex decomposition, whose pieces parry's composite query prunes by
+    // their boxes) through parry's dispatch.
+    if let (
+        [(piece_pose, piece)],
+        [(other_pose, other)],
+        [PieceQuery { support, .. }],
+        [
+            PieceQuery {
+                support: other_support,
+                ..
+            },
+        ],
+    ) = (
+        shape.pieces.as_slice(),
+        obstacle.shape.pieces.as_slice(),
+        shape.piece_queries.as_slice(),
+        obstacle.shape.piece_queries.as_slice(),
+    ) && (support.is_some() || other_support.is_some())
+    {
+        let (warm, other_warm) = (
+            support.as_deref().map(HullSupport::warm),
+            other_support.as_deref().map(HullSupport::warm),
+        );
+        if let (Some(a), Some(b)) = (gjk_support(piece, &warm), gjk_support(other, &other_warm)) {
+            let pose12 =
+                (to_parry_pose(pose) * *piece_pose).inv_mul(&(to_parry_pose(&obstacle.pose) * *other_pose));
+            let contact = query::details::contact_support_map_support_map(&pose12, a, b, reach);
+            return Ok(contact.map_or(reach, |contact| contact.dist.max(0.0)));
+        }
+    }
     let contact = query::contact(
         &to_parry_pose(pose),
         shape.shape.as_ref(),
@@ -355,6 +389,19 @@ fn obstacle_gap(
     )
     .map_err(geometry_error)?;
     Ok(contact.map_or(reach, |contact| contact.dist.max(0.0)))
+}
+
+/// The support map GJK takes for `piece`: its climbing one when it has one (`warm`), else
+/// parry's, but none for a ball (parry's dispatch measures a ball exactly).
+fn gjk_support<'a>(
+    piece: &'a SharedShape,
+    warm: &'a Option<WarmHullSupport<'_>>,
+) -> Option<&'a dyn SupportMap> {
+    match warm {
+        Some(warm) => Some(warm),
+        None if piece.as_ball().is_none() => piece.as_support_map(),
+        None => None,
+    }
 }
 
 /// What is known of a closing finger's shape: the closure up to which it cannot touch
@@ -388,12 +435,18 @@ pub(crate) fn advancing_time_of_impact(
     // gap cut short never reads as a stop.
     let reach = |bound: f64| bound.max(2.0 * resolution.tolerance).min(resolution.reach);
     let mut poses = Vec::with_capacity(movers.len());
+    // The object triangle last found nearest to each piece of each mover.
+    let mut nearest_triangles: Vec<Vec<u32>> = movers
+        .iter()
+        .map(|mover| vec![u32::MAX; shapes.shapes()[mover.shape].pieces.len()])
+        .collect();
     // Mover `index` measured at closure `t` (links `links`, shapes `poses`) up to `limit`.
-    let measure = |index: usize, t: f64, links: &[Pose], poses: &[Pose], limit: f64| {
+    let mut measure = |index: usize, t: f64, links: &[Pose], poses: &[Pose], limit: f64| {
         let mover = &movers[index];
         let shape = &shapes.shapes()[mover.shape];
         let pose = &poses[index];
-        let mut nearest = (object_gap(shape, pose, object, limit)?, Stop::Object);
+        let gap = object_gap(shape, pose, object, limit, &mut nearest_triangles[index])?;
+        let mut nearest = (gap, Stop::Object);
         for obstacle in obstacles.iter().filter(|o| plan.is_tested(mover.shape, o.index)) {
             let obstacle_clearance = obstacle_gap(shape, pose, obstacle, reach(nearest.0))?;
             nearest = nearest.min_by_gap((obstacle_clearance, Stop::Gripper));
