@@ -717,6 +717,7 @@ static void bad_learner_input(void) {
   gmc_learner_statistics stats;
   gmc_learned_grasp grasps[2];
   gmc_chain_sample chain[2];
+  gmc_found_grasp found[2];
   size_t count = 0, i;
   struct {
     gmc_learner_statistics stats;
@@ -781,6 +782,11 @@ static void bad_learner_input(void) {
   CHECK_REFUSED(gmc_learner_chain(learner, NULL, 2, &count), GMC_STATUS_NULL_POINTER, "`out`",
                 learner_works(learner));
   CHECK_REFUSED(gmc_learner_chain(learner, chain, 2, NULL), GMC_STATUS_NULL_POINTER, "`out_count`",
+                learner_works(learner));
+  CHECK_NULL(gmc_learner_found_grasps(NULL, found, 2, &count), "learner");
+  CHECK_REFUSED(gmc_learner_found_grasps(learner, NULL, 2, &count), GMC_STATUS_NULL_POINTER, "`out`",
+                learner_works(learner));
+  CHECK_REFUSED(gmc_learner_found_grasps(learner, found, 2, NULL), GMC_STATUS_NULL_POINTER, "`out_count`",
                 learner_works(learner));
   CHECK_NULL(gmc_learner_stats(NULL, &stats), "learner");
   CHECK_REFUSED(gmc_learner_stats(learner, NULL), GMC_STATUS_NULL_POINTER, "`out`", learner_works(learner));

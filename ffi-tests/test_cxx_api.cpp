@@ -670,6 +670,10 @@ void learner() {
   uint64_t visits = 0;
   for (const graspmc::LearnedGrasp &grasp : grasps) visits += grasp.visits;
   CHECK(visits == 100);
+  // Every valid grasp evaluated, numbered by the evaluations spent (the sketch's first).
+  const std::vector<graspmc::FoundGrasp> found = learner.found_grasps();
+  CHECK(found.size() == stats.found_grasps && found.size() > grasps.size());
+  CHECK(found.front().phase == GMC_LEARNER_PHASE_SKETCH && found.back().evaluation <= stats.evaluations_spent);
 
   // A throw in the progress function and one in the evaluator come through; the chain stands
   // and goes on.

@@ -92,7 +92,7 @@ static void runs_continue_and_cancel(void) {
   const gmc_evaluator *evaluator = make_evaluator(&state);
   gmc_learner_options options = small_options(3);
   gmc_learner *one = make_learner(evaluator, &options), *two = make_learner(evaluator, &options);
-  progress_log log = {0, 150, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}};
+  progress_log log = {0, 150, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}};
   size_t count = 0, i;
   gmc_learner_statistics stats;
 
@@ -276,6 +276,49 @@ static void statistics_add_up(void) {
   gmc_evaluator_free(evaluator);
 }
 
+/* Everything counted: every call of the callback is a demonstration's evaluation or a spent
+ * one; the found grasps are the distinct valid poses evaluated, numbered by the evaluations
+ * spent, sketch first; the progress reports both counts. */
+static gmc_found_grasp found[8192];
+
+static void found_grasps_and_spent_evaluations(void) {
+  quality_state state = {0, -1, 0};
+  const gmc_evaluator *evaluator = make_evaluator(&state);
+  gmc_learner_options options = small_options(8);
+  gmc_learner *learner = make_learner(evaluator, &options);
+  progress_log log = {0, 0, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}};
+  gmc_learner_statistics stats;
+  size_t count = 0, i;
+  CHECK_OK(gmc_learner_run(learner, 300, record_progress, &log));
+  memset(&stats, 0, sizeof stats);
+  stats.struct_size = sizeof stats;
+  CHECK_OK(gmc_learner_stats(learner, &stats));
+  /* The demonstrations: once by the learner, once by the sketch's walk. */
+  CHECK(stats.demonstration_evaluations == 8);
+  CHECK((uint64_t)state.calls == stats.evaluations_spent + stats.demonstration_evaluations);
+  CHECK(stats.evaluations_spent == stats.sketch_evaluations - 4 + stats.evaluations - 4);
+  CHECK(log.last.evaluations_spent == stats.evaluations_spent && log.last.found_grasps == stats.found_grasps);
+
+  CHECK_STATUS(gmc_learner_found_grasps(learner, NULL, 0, &count), GMC_STATUS_BUFFER_TOO_SMALL, "found grasps");
+  CHECK(count == stats.found_grasps && count > stats.distinct_grasps && count <= 8192);
+  CHECK_STATUS(gmc_learner_found_grasps(learner, found, count - 1, &count), GMC_STATUS_BUFFER_TOO_SMALL, "needed");
+  CHECK(found[0].evaluation == 0); /* nothing copied */
+  CHECK_OK(gmc_learner_found_grasps(learner, found, 8192, &count));
+  CHECK(found[0].phase == GMC_LEARNER_PHASE_SKETCH);
+  CHECK(found[count - 1].phase == GMC_LEARNER_PHASE_SAMPLING);
+  for (i = 0; i < count; i++) {
+    double quality = fmax(region_quality(&found[i].pose, &HANDLES[0]), region_quality(&found[i].pose, &HANDLES[1]));
+    CHECK(found[i].quality > 0.0 && found[i].quality == quality);
+    CHECK(found[i].evaluation >= 1 && found[i].evaluation <= stats.evaluations_spent);
+    if (i > 0) CHECK(found[i].evaluation > found[i - 1].evaluation && found[i].phase >= found[i - 1].phase);
+  }
+  CHECK_STATUS(gmc_learner_found_grasps(NULL, NULL, 0, &count), GMC_STATUS_NULL_POINTER, "`learner`");
+  CHECK_STATUS(gmc_learner_found_grasps(learner, NULL, 3, &count), GMC_STATUS_NULL_POINTER, "out");
+  CHECK_STATUS(gmc_learner_found_grasps(learner, found, 3, NULL), GMC_STATUS_NULL_POINTER, "out_count");
+  gmc_learner_free(learner);
+  gmc_evaluator_free(evaluator);
+}
+
 typedef struct sketch_log {
   int calls;
   uint64_t stop_at; /* sketch_points that cancels; 0 = never */
@@ -330,6 +373,7 @@ static void sketch_progress_and_invalid_demonstrations(void) {
 int main(void) {
   runs_continue_and_cancel();
   statistics_add_up();
+  found_grasps_and_spent_evaluations();
   sketch_progress_and_invalid_demonstrations();
   a_failing_callback_keeps_the_chain();
   bad_arguments();

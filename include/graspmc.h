@@ -1121,6 +1121,18 @@ typedef struct gmc_learner_progress {
    * `options.sketch_max_evaluations`; 0 in a run.
    */
   uint64_t sketch_max_evaluations;
+  /**
+   * Distinct valid grasps among everything evaluated so far (see
+   * `gmc_learner_found_grasps`); 0 while drawing the sketch.
+   */
+  uint64_t found_grasps;
+  /**
+   * Evaluations spent so far, everything counted (see
+   * `gmc_learner_statistics.evaluations_spent`); 0 while drawing the sketch. A run can be
+   * held to a budget by stopping it when this reaches the budget (at most one evaluation
+   * per iteration).
+   */
+  uint64_t evaluations_spent;
 } gmc_learner_progress;
 
 /**
@@ -1154,6 +1166,31 @@ typedef struct gmc_learned_grasp {
    */
   uint64_t first_iteration;
 } gmc_learned_grasp;
+
+/**
+ * A valid grasp the learner evaluated, anywhere: a proposal of the sketch's walk, of burn-in
+ * or of the post-burn-in chain, accepted or not.
+ */
+typedef struct gmc_found_grasp {
+  /**
+   * The grasp, gripper frame in the object frame.
+   */
+  struct gmc_pose pose;
+  /**
+   * Its quality ε.
+   */
+  double quality;
+  /**
+   * Evaluations the learner had spent when it first evaluated this grasp, this one
+   * included (from 1; the sketch's walk first, the demonstrations' not counted).
+   */
+  uint64_t evaluation;
+  /**
+   * Where it was evaluated: `GMC_LEARNER_PHASE_SKETCH`, `GMC_LEARNER_PHASE_BURN_IN` or
+   * `GMC_LEARNER_PHASE_SAMPLING`.
+   */
+  uint32_t phase;
+} gmc_found_grasp;
 
 /**
  * One post-burn-in state of the chain.
@@ -1284,6 +1321,20 @@ typedef struct gmc_learner_statistics {
    * Of `sketch_seconds`, seconds inside the evaluator.
    */
   double sketch_evaluating_seconds;
+  /**
+   * Evaluations spent, everything counted: the sketch's walk (charged to the learner
+   * whether it drew the sketch or not) and the chain's, burn-in included, failed ones too;
+   * the demonstrations' are not among them.
+   */
+  uint64_t evaluations_spent;
+  /**
+   * Evaluations of the demonstrations (the learner's, and the sketch walk's starts).
+   */
+  uint64_t demonstration_evaluations;
+  /**
+   * Distinct valid grasps among everything evaluated (`gmc_learner_found_grasps`).
+   */
+  uint64_t found_grasps;
 } gmc_learner_statistics;
 
 /**
@@ -2081,6 +2132,21 @@ gmc_status gmc_learner_grasps(const struct gmc_learner *learner,
                               struct gmc_learned_grasp *out,
                               size_t capacity,
                               size_t *out_count);
+
+/**
+ * Copies every distinct valid grasp the learner evaluated (the sketch's walk, burn-in, the
+ * chain's proposals accepted or not; never a demonstration), in the order first evaluated,
+ * into `out`, which holds `capacity`, as `gmc_learner_grasps` does. Poses within 1 nm and
+ * 1e-9 per quaternion component are one grasp.
+ *
+ * # Safety
+ * As `gmc_learner_grasps`, with `out` valid for `capacity` found grasps.
+ */
+GMC_MUST_USE
+gmc_status gmc_learner_found_grasps(const struct gmc_learner *learner,
+                                    struct gmc_found_grasp *out,
+                                    size_t capacity,
+                                    size_t *out_count);
 
 /**
  * Copies the post-burn-in chain (one state per iteration, over all runs) into `out`, which

@@ -91,6 +91,8 @@ using LearnerStatistics = gmc_learner_statistics;
 using LearnedGrasp = gmc_learned_grasp;
 /// One post-burn-in state of a learner's chain (see gmc_chain_sample).
 using ChainSample = gmc_chain_sample;
+/// A valid grasp a learner evaluated anywhere (see gmc_found_grasp).
+using FoundGrasp = gmc_found_grasp;
 
 /// A failed graspmc call: its status and the library's message.
 class Error : public std::runtime_error {
@@ -991,6 +993,12 @@ class Learner : public detail::UniqueHandle<gmc_learner, gmc_learner_free> {
 
   /// The learned grasps: distinct valid states of the post-burn-in chain (gmc_learner_grasps).
   [[nodiscard]] std::vector<LearnedGrasp> grasps() const { return copy_items<LearnedGrasp>(&gmc_learner_grasps); }
+
+  /// Every distinct valid grasp the learner evaluated: the sketch's walk, burn-in, the chain's
+  /// proposals accepted or not, in the order first evaluated (gmc_learner_found_grasps).
+  [[nodiscard]] std::vector<FoundGrasp> found_grasps() const {
+    return copy_items<FoundGrasp>(&gmc_learner_found_grasps);
+  }
 
   /// The post-burn-in chain, one state per iteration (gmc_learner_chain).
   [[nodiscard]] std::vector<ChainSample> chain() const { return copy_items<ChainSample>(&gmc_learner_chain); }

@@ -3,8 +3,8 @@
 //! gripper and pitcher with the built-in evaluator (long: release only).
 
 use std::ops::ControlFlow;
-use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
 
 use graspmc::evaluate::{
     BuiltinEvaluator, BuiltinOptions, DemonstrationOptions, EvaluateError, GraspEvaluator, GraspStatus,
@@ -12,7 +12,7 @@ use graspmc::evaluate::{
 };
 use graspmc::learner::{
     Bias, Learner, LearnerAlgorithm, LearnerError, LearnerOptions, RegionCovariances, RoughSketch, RunEnd,
-    SketchOptions, SketchProgress,
+    SearchPhase, SketchOptions, SketchProgress,
 };
 use graspmc::object::{GraspObject, ObjectOptions};
 use graspmc::pose::Pose;
@@ -230,7 +230,7 @@ fn the_three_biases_make_their_sketches() {
     let impartial = sketch(Bias::Impartial);
     assert_eq!((impartial.points().len(), impartial.valid_count()), (300, 0));
     assert!(impartial.points().iter().all(|p| handle_quality(p) == 0.0));
-    assert!(!impartial.walk_valid().is_empty());
+    assert!(!impartial.found().is_empty());
     let weak = sketch(Bias::Weak);
     assert_eq!((weak.points().len(), weak.valid_count()), (304, 4));
     assert_eq!(weak.valid(), &demonstrations()[..]);
@@ -391,6 +391,139 @@ fn every_evaluation_is_counted_once_and_the_times_add_up() {
             algorithm == LearnerAlgorithm::Kameleon
         );
     }
+}
+
+/// The handle evaluator with a log of every pose it evaluated and the quality it gave.
+fn logged_handle_evaluator() -> (Arc<dyn GraspEvaluator>, Arc<Mutex<Vec<(Pose, f64)>>>) {
+    let log = Arc::new(Mutex::new(Vec::new()));
+    let writer = log.clone();
+    let evaluator = Arc::new(QualityCallbackEvaluator::new(move |grasp: &Pose| {
+        let quality = handle_quality(grasp);
+        writer.lock().unwrap().push((*grasp, quality));
+        Ok(quality)
+    }));
+    (evaluator, log)
+}
+
+#[test]
+fn every_valid_grasp_evaluated_is_found_once_with_the_evaluation_that_found_it() {
+    for algorithm in [LearnerAlgorithm::Kameleon, LearnerAlgorithm::RandomWalk] {
+        let (evaluator, log) = logged_handle_evaluator();
+        let options = LearnerOptions {
+            algorithm,
+            dart_radius: 2.5,
+            ..options(5)
+        };
+        let mut learner = Learner::new(evaluator, &demonstrations(), &options, None).unwrap();
+        learner.run(300, |_| ControlFlow::Continue(())).unwrap();
+        let stats = learner.stats();
+        let log = log.lock().unwrap().clone();
+        // The demonstrations are evaluated first: once by the learner, once more by the
+        // sketch's walk (Kameleon only); everything after them is spent.
+        let demonstrations = demonstrations();
+        let given = demonstrations.len()
+            * if algorithm == LearnerAlgorithm::Kameleon {
+                2
+            } else {
+                1
+            };
+        assert_eq!(stats.demonstration_evaluations, given as u64, "{algorithm:?}");
+        assert_eq!(
+            log.len() as u64,
+            stats.evaluations_spent + stats.demonstration_evaluations
+        );
+        assert_eq!(learner.evaluations_spent(), stats.evaluations_spent);
+        // Found grasps: the first evaluation of each distinct valid pose that is not a
+        // demonstration, numbered by the evaluations spent. A dart there and back comes back
+        // to its pose but for rounding: the same grasp.
+        let same = |a: &Pose, b: &Pose| {
+            let (qa, qb) = (a.orientation_wxyz(), b.orientation_wxyz());
+            (a.position() - b.position()).amax() < 1e-12 && (0..4).all(|k| (qa[k] - qb[k]).abs() < 1e-12)
+        };
+        let mut expected: Vec<(Pose, f64, u64)> = Vec::new();
+        for (index, (pose, quality)) in log[given..].iter().enumerate() {
+            let seen = expected.iter().any(|(p, _, _)| same(p, pose))
+                || demonstrations.iter().any(|d| same(d, pose));
+            if *quality > 0.0 && !seen {
+                expected.push((*pose, *quality, index as u64 + 1));
+            }
+        }
+        let found: Vec<(Pose, f64, u64)> = learner
+            .found()
+            .iter()
+            .map(|g| (g.pose, g.quality, g.evaluation))
+            .collect();
+        assert_eq!(found.len(), expected.len(), "{algorithm:?}");
+        for (k, (found, expected)) in found.iter().zip(&expected).enumerate() {
+            assert!(
+                found == expected,
+                "{algorithm:?}: found grasp {k}: {found:?} against {expected:?}"
+            );
+        }
+        assert_eq!(stats.found_grasps, found.len() as u64);
+        // The phases come in order: the sketch's walk, burn-in, then the chain.
+        let phases: Vec<SearchPhase> = learner.found().iter().map(|g| g.phase).collect();
+        assert!(phases.is_sorted(), "{algorithm:?}");
+        assert_eq!(
+            phases.contains(&SearchPhase::Sketch),
+            algorithm == LearnerAlgorithm::Kameleon
+        );
+        // Every learned grasp (a state of the chain) is a demonstration or a found grasp, and
+        // rejected proposals make the found grasps many more.
+        for grasp in learner.grasps() {
+            assert!(
+                demonstrations.contains(&grasp.pose)
+                    || learner.found().iter().any(|g| same(&g.pose, &grasp.pose)),
+                "{grasp:?}"
+            );
+        }
+        assert!(
+            stats.found_grasps > stats.distinct_grasps,
+            "{algorithm:?}: {} found, {} learned",
+            stats.found_grasps,
+            stats.distinct_grasps
+        );
+    }
+}
+
+#[test]
+fn a_shared_sketch_is_charged_to_every_learner_that_uses_it() {
+    let sketch = RoughSketch::build(handle_evaluator(), &demonstrations(), &options(6).sketch).unwrap();
+    assert_eq!(
+        sketch.spent_evaluations() + demonstrations().len() as u64,
+        sketch.evaluations().total()
+    );
+    let mut learner = Learner::new(
+        handle_evaluator(),
+        &demonstrations(),
+        &options(6),
+        Some(sketch.clone()),
+    )
+    .unwrap();
+    let mut reported = Vec::new();
+    learner
+        .run(50, |progress| {
+            reported.push((progress.evaluations_spent, progress.found_grasps));
+            ControlFlow::Continue(())
+        })
+        .unwrap();
+    let stats = learner.stats();
+    // The sketch was not drawn here, yet its walk is charged, and its grasps found.
+    assert_eq!(stats.sketch_evaluations.total(), 0);
+    assert_eq!(
+        stats.evaluations_spent,
+        sketch.spent_evaluations() + stats.sampler.target_evaluations
+    );
+    assert_eq!(&learner.found()[..sketch.found().len()], sketch.found());
+    assert_eq!(
+        reported.last(),
+        Some(&(stats.evaluations_spent, stats.found_grasps))
+    );
+    assert!(
+        reported
+            .windows(2)
+            .all(|w| w[0].0 <= w[1].0 && w[1].0 <= w[0].0 + 1)
+    );
 }
 
 #[test]

@@ -2,12 +2,14 @@
 //! the spot; the learned grasps as CSV and JSON, and a summary.
 
 use std::ops::ControlFlow;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use clap::Args;
 use graspmc::evaluate::GraspEvaluator;
-use graspmc::learner::{DEFAULT_ITERATIONS, LearnedGrasp, Learner, LearnerError, LearnerStats};
+use graspmc::learner::{
+    DEFAULT_ITERATIONS, FoundGrasp, LearnedGrasp, Learner, LearnerError, LearnerStats, SearchPhase,
+};
 use graspmc::pose::Pose;
 use serde_json::{Value, json};
 
@@ -60,6 +62,11 @@ pub struct LearnArgs {
     /// Learned grasps as a pose CSV (columns x..qz, quality, visits, first_iteration)
     #[arg(long, value_name = "PATH", default_value = "grasps.csv")]
     csv: PathBuf,
+    /// Every valid grasp the learner evaluated (the sketch's walk, burn-in, the chain's
+    /// proposals accepted or not) as a pose CSV (columns x..qz, quality, evaluation, phase)
+    /// [default: found.csv in the folder of --csv]
+    #[arg(long, value_name = "PATH")]
+    found_csv: Option<PathBuf>,
     /// Learned grasps, demonstrations, options and statistics as JSON
     #[arg(long, value_name = "PATH", default_value = "grasps.json")]
     json: PathBuf,
@@ -131,6 +138,11 @@ pub fn run(args: &LearnArgs) -> CliResult<()> {
 
     let stats = learner.stats();
     write_text(&args.csv, &grasps_csv(learner.grasps()))?;
+    let found_path = args
+        .found_csv
+        .clone()
+        .unwrap_or_else(|| args.csv.with_file_name("found.csv"));
+    write_text(&found_path, &found_csv(learner.found()))?;
     let document = json!({
         "gripper": gripper.label,
         "object": object.label,
@@ -155,7 +167,7 @@ pub fn run(args: &LearnArgs) -> CliResult<()> {
     });
     let text = serde_json::to_string_pretty(&document).expect("the document is plain JSON");
     write_text(&args.json, &(text + "\n"))?;
-    print_summary(&object.label, args, &stats);
+    print_summary(&object.label, args, &stats, &found_path);
     Ok(())
 }
 
@@ -170,6 +182,32 @@ pub fn grasps_csv(grasps: &[LearnedGrasp]) -> String {
             grasp.quality.to_string(),
             grasp.visits.to_string(),
             grasp.first_iteration.to_string(),
+        ]);
+        csv.row(fields);
+    }
+    csv.into_string()
+}
+
+/// The name of a search phase in the found grasps' CSV.
+pub fn phase_name(phase: SearchPhase) -> &'static str {
+    match phase {
+        SearchPhase::Sketch => "sketch",
+        SearchPhase::BurnIn => "burn_in",
+        SearchPhase::Sampling => "sampling",
+    }
+}
+
+/// The found grasps as a pose CSV.
+pub fn found_csv(found: &[FoundGrasp]) -> String {
+    let mut header: Vec<&str> = POSE_COLUMNS.to_vec();
+    header.extend(["quality", "evaluation", "phase"]);
+    let mut csv = Csv::new(&header);
+    for grasp in found {
+        let mut fields = pose_fields(&grasp.pose);
+        fields.extend([
+            grasp.quality.to_string(),
+            grasp.evaluation.to_string(),
+            phase_name(grasp.phase).to_owned(),
         ]);
         csv.row(fields);
     }
@@ -204,6 +242,9 @@ fn stats_json(stats: &LearnerStats, timings: bool) -> Value {
     let sampling = stats.sampler.sampling;
     let mut value = json!({
         "distinct_grasps": stats.distinct_grasps,
+        "found_grasps": stats.found_grasps,
+        "evaluations_spent": stats.evaluations_spent,
+        "demonstration_evaluations": stats.demonstration_evaluations,
         "grasp_spread_m2": stats.grasp_spread,
         "valid_demonstrations": stats.valid_demonstrations,
         "local_proposals": sampling.local_proposals,
@@ -228,7 +269,7 @@ fn stats_json(stats: &LearnerStats, timings: bool) -> Value {
     value
 }
 
-fn print_summary(object: &str, args: &LearnArgs, stats: &LearnerStats) {
+fn print_summary(object: &str, args: &LearnArgs, stats: &LearnerStats, found: &Path) {
     let sampling = stats.sampler.sampling;
     let method = match args.method {
         MethodArg::Kameleon => format!("Kameleon, {} bias", args.bias.bias().name()),
@@ -258,5 +299,15 @@ fn print_summary(object: &str, args: &LearnArgs, stats: &LearnerStats) {
         stats.sketch_evaluations.total(),
         stats.sketch_elapsed.as_secs_f64()
     );
-    println!("  written: {} and {}", args.csv.display(), args.json.display());
+    println!(
+        "  everything counted: {} valid grasps found in {} evaluations spent (sketch and chain; \
+         the demonstrations' {} apart)",
+        stats.found_grasps, stats.evaluations_spent, stats.demonstration_evaluations
+    );
+    println!(
+        "  written: {}, {} and {}",
+        args.csv.display(),
+        found.display(),
+        args.json.display()
+    );
 }

@@ -394,6 +394,24 @@ fn demos_then_learn_write_outputs_that_agree_with_the_library() {
         visits += row[column(&header, "visits")].parse::<u64>().unwrap();
     }
     assert!(visits <= 60);
+    // Every valid grasp evaluated, beside the CSV: the chain's states among them unless they
+    // are demonstrations, numbered by the evaluations spent.
+    let (found_header, found) = read_csv(&dir.path().join("found.csv"));
+    assert_eq!(stats["found_grasps"].as_u64().unwrap() as usize, found.len());
+    assert!(
+        found.len() > rows.len(),
+        "{} found, {} learned",
+        found.len(),
+        rows.len()
+    );
+    let spent = stats["evaluations_spent"].as_u64().unwrap();
+    for row in &found {
+        let evaluation: u64 = row[column(&found_header, "evaluation")].parse().unwrap();
+        assert!((1..=spent).contains(&evaluation));
+        assert!(["sketch", "burn_in", "sampling"].contains(&row[column(&found_header, "phase")].as_str()));
+    }
+    assert_eq!(stats["demonstration_evaluations"].as_u64().unwrap(), 6);
+    assert!(summary.contains("valid grasps found in"), "{summary}");
     // The same seed gives the same grasps.
     let (csv2, json2) = (dir.path().join("again.csv"), dir.path().join("again.json"));
     learn(&csv2, &json2);

@@ -17,8 +17,8 @@ use super::sampler::{GMC_ALGORITHM_KAMELEON, GMC_ALGORITHM_RANDOM_WALK};
 use super::shared::SharedHandle;
 use super::sized_output::SizedOutput;
 use crate::learner::{
-    Bias, Learner, LearnerAlgorithm, LearnerError, LearnerOptions, LearnerStats, Progress, RegionCovariances,
-    RunEnd, SketchOptions, SketchProgress, WalkSteps, no_valid_demonstration,
+    Bias, FoundGrasp, Learner, LearnerAlgorithm, LearnerError, LearnerOptions, LearnerStats, Progress,
+    RegionCovariances, RunEnd, SearchPhase, SketchOptions, SketchProgress, WalkSteps, no_valid_demonstration,
 };
 use crate::pose::Pose;
 use crate::sampler::SamplerError;
@@ -122,6 +122,14 @@ pub struct gmc_learner_progress {
     pub sketch_evaluations: u64,
     /// `options.sketch_max_evaluations`; 0 in a run.
     pub sketch_max_evaluations: u64,
+    /// Distinct valid grasps among everything evaluated so far (see
+    /// `gmc_learner_found_grasps`); 0 while drawing the sketch.
+    pub found_grasps: u64,
+    /// Evaluations spent so far, everything counted (see
+    /// `gmc_learner_statistics.evaluations_spent`); 0 while drawing the sketch. A run can be
+    /// held to a budget by stopping it when this reaches the budget (at most one evaluation
+    /// per iteration).
+    pub evaluations_spent: u64,
 }
 
 /// `gmc_learner_progress.phase`: drawing the rough sketch.
@@ -151,6 +159,23 @@ pub struct gmc_learned_grasp {
     pub visits: u64,
     /// The post-burn-in iteration (from 0) that first reached it.
     pub first_iteration: u64,
+}
+
+/// A valid grasp the learner evaluated, anywhere: a proposal of the sketch's walk, of burn-in
+/// or of the post-burn-in chain, accepted or not.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gmc_found_grasp {
+    /// The grasp, gripper frame in the object frame.
+    pub pose: gmc_pose,
+    /// Its quality ε.
+    pub quality: f64,
+    /// Evaluations the learner had spent when it first evaluated this grasp, this one
+    /// included (from 1; the sketch's walk first, the demonstrations' not counted).
+    pub evaluation: u64,
+    /// Where it was evaluated: `GMC_LEARNER_PHASE_SKETCH`, `GMC_LEARNER_PHASE_BURN_IN` or
+    /// `GMC_LEARNER_PHASE_SAMPLING`.
+    pub phase: u32,
 }
 
 /// One post-burn-in state of the chain.
@@ -224,6 +249,14 @@ pub struct gmc_learner_statistics {
     pub evaluations: u64,
     /// Of `sketch_seconds`, seconds inside the evaluator.
     pub sketch_evaluating_seconds: f64,
+    /// Evaluations spent, everything counted: the sketch's walk (charged to the learner
+    /// whether it drew the sketch or not) and the chain's, burn-in included, failed ones too;
+    /// the demonstrations' are not among them.
+    pub evaluations_spent: u64,
+    /// Evaluations of the demonstrations (the learner's, and the sketch walk's starts).
+    pub demonstration_evaluations: u64,
+    /// Distinct valid grasps among everything evaluated (`gmc_learner_found_grasps`).
+    pub found_grasps: u64,
 }
 
 /// The grasp learner (opaque): one chain on grasp poses over an evaluator. Made by
@@ -235,7 +268,8 @@ pub struct gmc_learner {
 /// The minimum `struct_size` of `gmc_learner_options` (its only layout so far).
 const OPTIONS_MINIMUM_SIZE: usize = first_layout_size!(gmc_learner_options, sketch_seed);
 /// The minimum `struct_size` of `gmc_learner_statistics`: its first published layout ended at
-/// `proposal_scale`; `evaluations` and `sketch_evaluating_seconds` came after it.
+/// `proposal_scale`; `evaluations`, `sketch_evaluating_seconds`, `evaluations_spent`,
+/// `demonstration_evaluations` and `found_grasps` came after it.
 const STATISTICS_MINIMUM_SIZE: usize = first_layout_size!(gmc_learner_statistics, proposal_scale);
 
 impl Default for gmc_learner_options {
@@ -502,6 +536,45 @@ pub unsafe extern "C" fn gmc_learner_grasps(
     })
 }
 
+/// Copies every distinct valid grasp the learner evaluated (the sketch's walk, burn-in, the
+/// chain's proposals accepted or not; never a demonstration), in the order first evaluated,
+/// into `out`, which holds `capacity`, as `gmc_learner_grasps` does. Poses within 1 nm and
+/// 1e-9 per quaternion component are one grasp.
+///
+/// # Safety
+/// As `gmc_learner_grasps`, with `out` valid for `capacity` found grasps.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_learner_found_grasps(
+    learner: *const gmc_learner,
+    out: *mut gmc_found_grasp,
+    capacity: usize,
+    out_count: *mut usize,
+) -> gmc_status {
+    // SAFETY: per the function's contract.
+    ffi_guard!({
+        unsafe {
+            copy_out(learner, out, capacity, out_count, "found grasps", |learner| {
+                learner.found().iter().map(c_found_grasp).collect()
+            })
+        }
+    })
+}
+
+/// The C form of a found grasp.
+fn c_found_grasp(grasp: &FoundGrasp) -> gmc_found_grasp {
+    gmc_found_grasp {
+        pose: grasp.pose.into(),
+        quality: grasp.quality,
+        evaluation: grasp.evaluation,
+        phase: match grasp.phase {
+            SearchPhase::Sketch => GMC_LEARNER_PHASE_SKETCH,
+            SearchPhase::BurnIn => GMC_LEARNER_PHASE_BURN_IN,
+            SearchPhase::Sampling => GMC_LEARNER_PHASE_SAMPLING,
+        },
+    }
+}
+
 /// Copies the post-burn-in chain (one state per iteration, over all runs) into `out`, which
 /// holds `capacity`, as `gmc_learner_grasps` does.
 ///
@@ -612,6 +685,8 @@ fn c_progress(progress: &Progress, sketch_points: u64) -> gmc_learner_progress {
         sketch_size: 0,
         sketch_evaluations: 0,
         sketch_max_evaluations: 0,
+        found_grasps: progress.found_grasps,
+        evaluations_spent: progress.evaluations_spent,
     }
 }
 
@@ -629,6 +704,8 @@ fn c_sketch_progress(progress: &SketchProgress, burn_in: u64) -> gmc_learner_pro
         sketch_size: progress.size as u64,
         sketch_evaluations: progress.evaluations,
         sketch_max_evaluations: progress.max_evaluations as u64,
+        found_grasps: 0,
+        evaluations_spent: 0,
     }
 }
 
@@ -686,6 +763,9 @@ fn c_stats(stats: &LearnerStats) -> gmc_learner_statistics {
         proposal_scale: stats.scale,
         evaluations: stats.evaluations.total(),
         sketch_evaluating_seconds: stats.sketch_evaluating_time.as_secs_f64(),
+        evaluations_spent: stats.evaluations_spent,
+        demonstration_evaluations: stats.demonstration_evaluations,
+        found_grasps: stats.found_grasps,
     }
 }
 

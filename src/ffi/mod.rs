@@ -9,7 +9,7 @@
 //!   poisons the exclusive handle it ran on.
 //! - **Handles.** Grippers, objects and evaluators are shared, immutable, `const` everywhere
 //!   (`shared`); learners and samplers are exclusive (`handle`), and a call that only reads one
-//!   (`gmc_learner_grasps`, `_chain`, `_stats`) takes it `const`. A handle argument is named
+//!   (`gmc_learner_grasps`, `_found_grasps`, `_chain`, `_stats`) takes it `const`. A handle argument is named
 //!   by what it is (`learner`, `sampler`, `evaluator`), so the messages read well.
 //! - **Outputs** are written only on success, except the counts of the array rule and what a
 //!   function documents (the demonstrations found on `GMC_STATUS_INCOMPLETE`, the samples of
@@ -68,10 +68,10 @@ pub use gws::{
     gmc_gws_params, gmc_gws_params_default, gmc_gws_result,
 };
 pub use learner::{
-    GMC_BIAS_IMPARTIAL, GMC_BIAS_STRONG, GMC_BIAS_WEAK, gmc_chain_sample, gmc_learned_grasp, gmc_learner,
-    gmc_learner_chain, gmc_learner_free, gmc_learner_grasps, gmc_learner_new, gmc_learner_options,
-    gmc_learner_options_default, gmc_learner_progress, gmc_learner_progress_fn, gmc_learner_run,
-    gmc_learner_statistics, gmc_learner_stats,
+    GMC_BIAS_IMPARTIAL, GMC_BIAS_STRONG, GMC_BIAS_WEAK, gmc_chain_sample, gmc_found_grasp, gmc_learned_grasp,
+    gmc_learner, gmc_learner_chain, gmc_learner_found_grasps, gmc_learner_free, gmc_learner_grasps,
+    gmc_learner_new, gmc_learner_options, gmc_learner_options_default, gmc_learner_progress,
+    gmc_learner_progress_fn, gmc_learner_run, gmc_learner_statistics, gmc_learner_stats,
 };
 pub use object::{
     gmc_object, gmc_object_free, gmc_object_from_triangles, gmc_object_info, gmc_object_load_mesh,

@@ -8,11 +8,12 @@ use std::time::{Duration, Instant};
 
 use nalgebra::{DMatrix, Vector3};
 
+use super::found::FoundSet;
 use super::grasps::GraspSet;
 use super::sketch::{SketchProgress, check_demonstrations, refuse_all_invalid};
 use super::{
-    GraspDensity, LearnedGrasp, LearnerAlgorithm, LearnerError, LearnerOptions, RegionCovariances,
-    RoughSketch, WalkSteps, position_hull_area,
+    FoundGrasp, GraspDensity, LearnedGrasp, LearnerAlgorithm, LearnerError, LearnerOptions,
+    RegionCovariances, RoughSketch, SearchPhase, WalkSteps, position_hull_area,
 };
 use crate::evaluate::{EvaluationCounts, EvaluationTally, GraspEvaluator};
 use crate::kernel::Kernel;
@@ -43,8 +44,12 @@ pub struct Progress {
     pub samples_done: u64,
     /// Post-burn-in iterations this run was asked for.
     pub samples_planned: u64,
-    /// Distinct valid grasps learned so far, over the learner's life.
+    /// Distinct valid grasps learned so far (the paper's count), over the learner's life.
     pub distinct_grasps: u64,
+    /// Distinct valid grasps among everything evaluated so far (see [`Learner::found`]).
+    pub found_grasps: u64,
+    /// Evaluations spent so far, everything counted (see [`LearnerStats::evaluations_spent`]).
+    pub evaluations_spent: u64,
 }
 
 /// How a run ended without an error.
@@ -60,7 +65,12 @@ pub enum RunEnd {
 ///
 /// Each evaluation is counted once: the demonstrations' and the chain's in
 /// [`LearnerStats::evaluations`] (the chain starts at a demonstration without evaluating it
-/// again), the sketch's in [`LearnerStats::sketch_evaluations`]. Times add up the same way:
+/// again), the sketch's in [`LearnerStats::sketch_evaluations`]. Everything counted
+/// (docs/design.md, "The measures"), the learner spent [`LearnerStats::evaluations_spent`]:
+/// the sketch's walk (charged to every learner that uses the sketch, given or drawn) and the
+/// chain's, burn-in included; the demonstrations' evaluations, the learner's and the sketch's,
+/// are its input and are counted apart in [`LearnerStats::demonstration_evaluations`]. Times
+/// add up the same way:
 /// [`LearnerStats::evaluating_time`] is part of [`LearnerStats::elapsed`], and the sketch's
 /// evaluating time part of [`LearnerStats::sketch_elapsed`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -86,8 +96,17 @@ pub struct LearnerStats {
     pub sketch_elapsed: Duration,
     /// Of [`LearnerStats::sketch_elapsed`], the time inside the evaluator.
     pub sketch_evaluating_time: Duration,
-    /// Distinct valid states of the post-burn-in chain: the learned grasps.
+    /// Distinct valid states of the post-burn-in chain: the learned grasps (the paper's count).
     pub distinct_grasps: u64,
+    /// Distinct valid grasps among everything the learner evaluated: the sketch's walk,
+    /// burn-in, the chain's proposals accepted or not ([`Learner::found`]).
+    pub found_grasps: u64,
+    /// Evaluations spent, everything counted: the sketch's walk (given or drawn) and the
+    /// chain's (burn-in and after), failed ones included; the demonstrations' not.
+    pub evaluations_spent: u64,
+    /// Evaluations of the demonstrations: the learner's (one each) and, with a sketch, its
+    /// walk's starts (one each).
+    pub demonstration_evaluations: u64,
     /// The area (m²) of the convex hull of the learned grasps' positions.
     pub grasp_spread: f64,
     /// The kernel width `ℓ` in use (NaN for the random walk).
@@ -113,10 +132,15 @@ pub struct Learner {
     valid_demonstrations: u64,
     sketch: Option<RoughSketch>,
     sketch_drawn: bool,
+    /// Evaluations of the sketch's walk, charged to this learner.
+    sketch_spent: u64,
+    /// Evaluations of the demonstrations made by this learner (one each).
+    demonstrations: u64,
     elapsed: Duration,
     current: ChainSample,
     chain: Vec<ChainSample>,
     grasps: GraspSet,
+    found: FoundSet,
 }
 
 /// The chain's state with its exact quality.
@@ -224,6 +248,11 @@ impl Learner {
             .as_ref()
             .filter(|_| sketch_drawn)
             .map_or(Duration::ZERO, RoughSketch::elapsed);
+        let sketch_spent = sketch.as_ref().map_or(0, RoughSketch::spent_evaluations);
+        let mut found = FoundSet::excluding(demonstrations);
+        for grasp in sketch.as_ref().map_or(&[][..], RoughSketch::found) {
+            found.record(&grasp.pose, grasp.quality, grasp.evaluation, grasp.phase);
+        }
         Ok(Self {
             current: current_sample(&sampler),
             sampler,
@@ -232,9 +261,12 @@ impl Learner {
             valid_demonstrations,
             sketch,
             sketch_drawn,
+            sketch_spent,
+            demonstrations: demonstrations.len() as u64,
             elapsed: started.elapsed().saturating_sub(sketch_elapsed),
             chain: Vec::new(),
             grasps: GraspSet::default(),
+            found,
         })
     }
 
@@ -272,6 +304,13 @@ impl Learner {
             let (iteration, info) = advanced?;
             if let Some(proposal) = info.proposal() {
                 self.tally.record_verdict(&proposal.aux);
+                let phase = match iteration {
+                    Iteration::BurnIn => SearchPhase::BurnIn,
+                    Iteration::Sample => SearchPhase::Sampling,
+                };
+                let spent = self.evaluations_spent();
+                self.found
+                    .record(&proposal.point, proposal.aux.quality, spent, phase);
             }
             self.current = current_sample(&self.sampler);
             if iteration == Iteration::Sample {
@@ -288,6 +327,8 @@ impl Learner {
                 samples_done: done,
                 samples_planned: iterations as u64,
                 distinct_grasps: self.grasps.grasps().len() as u64,
+                found_grasps: self.found.grasps().len() as u64,
+                evaluations_spent: self.evaluations_spent(),
             };
             if progress(&report).is_break() {
                 return Ok(RunEnd::Cancelled);
@@ -305,6 +346,20 @@ impl Learner {
     /// chain first reached them.
     pub fn grasps(&self) -> &[LearnedGrasp] {
         self.grasps.grasps()
+    }
+
+    /// Every distinct valid grasp the learner evaluated, in the order first evaluated: the
+    /// sketch's walk's, then burn-in's and the chain's proposals, accepted or not (darts
+    /// included). Distinct as [`Learner::grasps`] are (1 nm, 1e-9 per quaternion component);
+    /// the demonstrations are never among them.
+    pub fn found(&self) -> &[FoundGrasp] {
+        self.found.grasps()
+    }
+
+    /// Evaluations spent so far, everything counted: the sketch's walk (given or drawn) and
+    /// the chain's, failed ones included; the demonstrations' not.
+    pub fn evaluations_spent(&self) -> u64 {
+        self.sketch_spent + (self.tally.counts.total() - self.demonstrations)
     }
 
     /// The rough sketch in use (none for the random walk).
@@ -334,6 +389,13 @@ impl Learner {
             sketch_elapsed: drawn.map_or(Duration::ZERO, RoughSketch::elapsed),
             sketch_evaluating_time: drawn.map_or(Duration::ZERO, RoughSketch::evaluating_time),
             distinct_grasps: self.grasps().len() as u64,
+            found_grasps: self.found.grasps().len() as u64,
+            evaluations_spent: self.evaluations_spent(),
+            demonstration_evaluations: self.demonstrations
+                + self
+                    .sketch
+                    .as_ref()
+                    .map_or(0, |s| s.evaluations().total() - s.spent_evaluations()),
             grasp_spread: position_hull_area(&positions),
             kernel_width: kameleon.map_or(f64::NAN, |k| k.kernel().width()),
             scale: kameleon.map_or(f64::NAN, |k| k.scale()),
@@ -371,9 +433,13 @@ fn region_covariances(
     match &options.region_covariances {
         RegionCovariances::Given(covariances) => Ok(covariances.clone()),
         RegionCovariances::FromSketch => {
-            let valid = sketch.map_or(&[][..], RoughSketch::walk_valid);
+            let valid: Vec<Pose> = sketch
+                .map_or(&[][..], RoughSketch::found)
+                .iter()
+                .map(|grasp| grasp.pose)
+                .collect();
             // Nearest demonstration in walk steps, so metres and radians weigh alike.
-            let estimate = estimate_region_covariances(&PoseSpace, demonstrations, valid, |xi| {
+            let estimate = estimate_region_covariances(&PoseSpace, demonstrations, &valid, |xi| {
                 (xi.rows(0, 3).norm_squared() / steps.position.powi(2))
                     + (xi.rows(3, 3).norm_squared() / steps.rotation.powi(2))
             });

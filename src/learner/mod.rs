@@ -1,5 +1,6 @@
 mod density;
 mod error;
+mod found;
 mod grasp_learner;
 mod grasps;
 mod options;
@@ -10,6 +11,7 @@ pub use crate::evaluate::EvaluationCounts;
 pub use density::{FailedEvaluation, GraspDensity, GraspVerdict};
 pub use error::LearnerError;
 pub(crate) use error::no_valid_demonstration;
+pub use found::{FoundGrasp, SearchPhase};
 pub use grasp_learner::{ChainSample, Learner, LearnerStats, Progress, RunEnd};
 pub use grasps::LearnedGrasp;
 pub use options::{

@@ -154,7 +154,7 @@ pub enum LearnerAlgorithm {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub enum RegionCovariances {
     /// Second moments of the valid grasps the sketch's walk proposed
-    /// ([`RoughSketch::walk_valid`](super::RoughSketch::walk_valid), whatever the bias) about
+    /// ([`RoughSketch::found`](super::RoughSketch::found), whatever the bias) about
     /// the demonstration nearest to each: a region of its own with at least 60 of them, else
     /// the pooled moment, else (no sketch, or too few valid grasps in it) the walk's step
     /// covariance ([`WalkSteps::chart_covariance`]).

@@ -1,7 +1,6 @@
 //! The rough sketch: random-walk proposals around the demonstrations that seed the Kameleon
 //! subsample, at one of three bias levels.
 
-use std::collections::HashSet;
 use std::ops::ControlFlow;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -9,8 +8,10 @@ use std::time::{Duration, Instant};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use super::grasps::pose_key;
-use super::{Bias, GraspDensity, GraspVerdict, LearnerError, SketchOptions, WalkSteps};
+use super::found::FoundSet;
+use super::{
+    Bias, FoundGrasp, GraspDensity, GraspVerdict, LearnerError, SearchPhase, SketchOptions, WalkSteps,
+};
 use crate::evaluate::EvaluationTally;
 use crate::evaluate::{EvaluationCounts, GraspEvaluator};
 use crate::pose::Pose;
@@ -31,7 +32,8 @@ pub struct RoughSketch {
     steps: WalkSteps,
     points: Vec<Pose>,
     valid: usize,
-    walk_valid: Vec<Pose>,
+    found: FoundSet,
+    demonstrations: u64,
     evaluations: EvaluationCounts,
     elapsed: Duration,
     evaluating: Duration,
@@ -105,9 +107,9 @@ impl RoughSketch {
         let wanted_invalid = options.size - wanted_valid;
         // Not reserved by the wanted sizes: `max_evaluations` may stop the drawing long before.
         let mut valid = Vec::new();
-        let mut seen_valid = HashSet::new();
         let mut invalid = Vec::new();
-        let mut walk_valid = Vec::new();
+        let mut found = FoundSet::excluding(demonstrations);
+        let demonstration_evaluations = tally.counts.total();
         let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
         let mut turn = 0;
         while (valid.len() < wanted_valid || invalid.len() < wanted_invalid)
@@ -124,11 +126,10 @@ impl RoughSketch {
                 continue;
             };
             if proposal.log_density.is_finite() {
-                if seen_valid.insert(pose_key(&proposal.point)) {
-                    if valid.len() < wanted_valid {
-                        valid.push(proposal.point);
-                    }
-                    walk_valid.push(proposal.point);
+                let spent = tally.counts.total() - demonstration_evaluations;
+                let new = found.record(&proposal.point, proposal.aux.quality, spent, SearchPhase::Sketch);
+                if new && valid.len() < wanted_valid {
+                    valid.push(proposal.point);
                 }
             } else if invalid.len() < wanted_invalid {
                 invalid.push(proposal.point);
@@ -155,7 +156,8 @@ impl RoughSketch {
             steps: options.steps,
             points: valid,
             valid: valid_count,
-            walk_valid,
+            found,
+            demonstrations: demonstration_evaluations,
             evaluations: tally.counts,
             elapsed: started.elapsed(),
             evaluating: tally.evaluating,
@@ -183,10 +185,12 @@ impl RoughSketch {
         &self.points[..self.valid]
     }
 
-    /// Every distinct valid grasp the walk proposed, kept in the sketch or not: what the
-    /// learner estimates the dart regions from, whatever the bias.
-    pub fn walk_valid(&self) -> &[Pose] {
-        &self.walk_valid
+    /// Every distinct valid grasp the walk proposed (the demonstrations excluded), kept in the
+    /// sketch or not, with the evaluation that found it: what the learner estimates the dart
+    /// regions from, whatever the bias, and the first of the grasps a learner using this sketch
+    /// found.
+    pub fn found(&self) -> &[FoundGrasp] {
+        self.found.grasps()
     }
 
     /// How many of the points are valid grasps.
@@ -197,6 +201,12 @@ impl RoughSketch {
     /// What the evaluations made for it found (the demonstrations' included).
     pub fn evaluations(&self) -> EvaluationCounts {
         self.evaluations
+    }
+
+    /// The evaluations its walk spent: [`RoughSketch::evaluations`] without the
+    /// demonstrations' (each evaluated once, to start a walk from it).
+    pub fn spent_evaluations(&self) -> u64 {
+        self.evaluations.total() - self.demonstrations
     }
 
     /// The time it took to draw.
