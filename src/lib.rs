@@ -21,6 +21,7 @@ pub mod gripper;
 pub mod kernel;
 /// The grasp learner: the rough sketch, the chain on grasp poses, the learned grasps.
 pub mod learner;
+pub mod measure;
 /// The object to grasp: its welded mesh, parry collision mesh, centre of mass and torque scale.
 pub mod object;
 pub mod pose;

@@ -393,8 +393,11 @@ fn every_evaluation_is_counted_once_and_the_times_add_up() {
     }
 }
 
+/// Every pose an evaluator evaluated, in order, with the quality it gave.
+type EvaluationLog = Arc<Mutex<Vec<(Pose, f64)>>>;
+
 /// The handle evaluator with a log of every pose it evaluated and the quality it gave.
-fn logged_handle_evaluator() -> (Arc<dyn GraspEvaluator>, Arc<Mutex<Vec<(Pose, f64)>>>) {
+fn logged_handle_evaluator() -> (Arc<dyn GraspEvaluator>, EvaluationLog) {
     let log = Arc::new(Mutex::new(Vec::new()));
     let writer = log.clone();
     let evaluator = Arc::new(QualityCallbackEvaluator::new(move |grasp: &Pose| {

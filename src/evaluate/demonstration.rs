@@ -242,7 +242,7 @@ const DRAWS_PER_SPACING_SQUARED: f64 = 8.0;
 
 impl DemonstrationOptions {
     /// Why these options cannot be searched, naming the first field out of its domain.
-    fn check(&self) -> Result<(), String> {
+    pub(crate) fn check(&self) -> Result<(), String> {
         let (near, far) = self.depth_range.unwrap_or(FALLBACK_DEPTH_RANGE);
         let finite = [
             ("depth_range (min_depth)", near),
@@ -300,7 +300,7 @@ impl DemonstrationOptions {
     }
 
     /// The depths of the grid for `evaluator`, nearest first.
-    fn depths(&self, evaluator: &dyn GraspEvaluator) -> Vec<f64> {
+    pub(crate) fn depths(&self, evaluator: &dyn GraspEvaluator) -> Vec<f64> {
         let (near, far) = self.depth_range.unwrap_or_else(|| {
             evaluator
                 .approach_reach()
@@ -340,9 +340,50 @@ const MIN_FINGER_LENGTH: f64 = 0.01;
 
 /// A point of the object's surface with the inward unit normal there.
 #[derive(Clone, Copy, Debug)]
-struct SurfacePoint {
-    point: Vector3<f64>,
-    normal: Vector3<f64>,
+pub(crate) struct SurfacePoint {
+    /// The point, object frame.
+    pub(crate) point: Vector3<f64>,
+    /// The inward unit normal there.
+    pub(crate) normal: Vector3<f64>,
+}
+
+/// Draws points of an object's surface uniformly by area.
+pub(crate) struct SurfaceSampler<'a> {
+    object: &'a GraspObject,
+    cumulative_area: Vec<f64>,
+}
+
+impl<'a> SurfaceSampler<'a> {
+    /// The sampler of `object`'s surface.
+    pub(crate) fn new(object: &'a GraspObject) -> Self {
+        let mesh = object.trimesh();
+        let mut running = 0.0;
+        let cumulative_area = mesh
+            .indices()
+            .iter()
+            .map(|triangle| {
+                let [a, b, c] = triangle.map(|i| mesh.vertices()[i as usize]);
+                running += 0.5 * (b - a).cross(c - a).length();
+                running
+            })
+            .collect();
+        Self {
+            object,
+            cumulative_area,
+        }
+    }
+
+    /// The surface's area (m²).
+    pub(crate) fn area(&self) -> f64 {
+        self.cumulative_area.last().copied().unwrap_or(0.0)
+    }
+
+    /// A uniformly random point of the surface, by area, with its normal; `None` on a
+    /// degenerate triangle (no normal). The area must be positive and finite.
+    pub(crate) fn draw(&self, rng: &mut (impl RngExt + ?Sized)) -> Option<SurfacePoint> {
+        let point = random_surface_point(self.object, &self.cumulative_area, rng);
+        point.normal.iter().all(|v| v.is_finite()).then_some(point)
+    }
 }
 
 /// A uniformly random point of the surface, by area, with the inward unit normal there.
@@ -422,18 +463,8 @@ fn surface_points(
     options: &DemonstrationOptions,
     rng: &mut (impl RngExt + ?Sized),
 ) -> (Vec<SurfacePoint>, f64) {
-    let mesh = object.trimesh();
-    let mut running = 0.0;
-    let cumulative_area: Vec<f64> = mesh
-        .indices()
-        .iter()
-        .map(|triangle| {
-            let [a, b, c] = triangle.map(|i| mesh.vertices()[i as usize]);
-            running += 0.5 * (b - a).cross(c - a).length();
-            running
-        })
-        .collect();
-    let area = running;
+    let sampler = SurfaceSampler::new(object);
+    let area = sampler.area();
     let spacing = options
         .surface_spacing
         .max((area / MAX_SURFACE_POINTS as f64).sqrt());
@@ -443,8 +474,8 @@ fn surface_points(
     let draws = (DRAWS_PER_SPACING_SQUARED * area / (spacing * spacing)).ceil() as usize;
     // A draw on a degenerate triangle has no normal and stays out.
     let mut pool: Vec<Option<SurfacePoint>> = (0..draws)
-        .map(|_| Some(random_surface_point(object, &cumulative_area, rng)))
-        .filter(|draw| draw.is_some_and(|d| d.normal.iter().all(|v| v.is_finite())))
+        .map(|_| sampler.draw(rng))
+        .filter(Option::is_some)
         .collect();
     let mut spacings = vec![spacing];
     while let Some(&last) = spacings.last()
@@ -485,6 +516,44 @@ fn approach_directions(normal: &Vector3<f64>, options: &DemonstrationOptions) ->
     directions
 }
 
+/// The grid of candidate grasps at `surface` (see the module docs): per approach direction, per
+/// roll, per depth (`depths`), with the gripper's `approach_axis` along the direction.
+pub(crate) fn candidate_grasps(
+    surface: &SurfacePoint,
+    approach_axis: &Unit<Vector3<f64>>,
+    depths: &[f64],
+    options: &DemonstrationOptions,
+) -> Vec<Pose> {
+    let mut grasps = Vec::new();
+    for direction in approach_directions(&surface.normal, options) {
+        let align = UnitQuaternion::rotation_between_axis(approach_axis, &direction).unwrap_or_else(|| {
+            UnitQuaternion::from_axis_angle(&perpendicular(&direction), std::f64::consts::PI)
+        });
+        for roll in 0..options.rolls {
+            let angle = std::f64::consts::TAU * roll as f64 / options.rolls as f64;
+            let orientation = UnitQuaternion::from_axis_angle(&direction, angle) * align;
+            grasps.extend(
+                depths
+                    .iter()
+                    .map(|&depth| Pose::new(surface.point + direction.into_inner() * depth, orientation)),
+            );
+        }
+    }
+    grasps
+}
+
+/// The approach axis the search aligns with its directions: the options', else the
+/// evaluator's, else +z.
+pub(crate) fn search_approach_axis(
+    options: &DemonstrationOptions,
+    evaluator: &dyn GraspEvaluator,
+) -> Unit<Vector3<f64>> {
+    options
+        .approach_axis
+        .or_else(|| evaluator.approach_axis())
+        .unwrap_or_else(Vector3::z_axis)
+}
+
 /// Finds `options.count` demonstrations of `object` with `evaluator` (see the module docs).
 ///
 /// Deterministic for a given `rng` state. Fails with [`DemonstrationError::TooFew`], carrying
@@ -522,10 +591,7 @@ pub fn demonstrate_with_progress(
         ..DemonstrationStats::default()
     };
     let mut tally = EvaluationTally::default();
-    let approach_axis = options
-        .approach_axis
-        .or_else(|| evaluator.approach_axis())
-        .unwrap_or_else(Vector3::z_axis);
+    let approach_axis = search_approach_axis(options, evaluator);
     // Not reserved by `count`: a caller may ask for more than the surface can give.
     let mut found: Vec<Demonstration> = Vec::new();
     let finish = |mut stats: DemonstrationStats, tally: &EvaluationTally| {
@@ -565,37 +631,26 @@ pub fn demonstrate_with_progress(
             continue;
         }
         let mut best: Option<Demonstration> = None;
-        for direction in approach_directions(&surface.normal, options) {
-            let align =
-                UnitQuaternion::rotation_between_axis(&approach_axis, &direction).unwrap_or_else(|| {
-                    UnitQuaternion::from_axis_angle(&perpendicular(&direction), std::f64::consts::PI)
+        for pose in candidate_grasps(surface, &approach_axis, &depths, options) {
+            let evaluation = tally
+                .evaluate(evaluator, &pose)
+                .map_err(DemonstrationError::Evaluate)?;
+            if let Some(evaluation) = evaluation
+                && evaluation.status == GraspStatus::Valid
+                && best.is_none_or(|b| evaluation.quality > b.quality)
+            {
+                best = Some(Demonstration {
+                    pose,
+                    quality: evaluation.quality,
+                    surface_point: surface.point,
                 });
-            for roll in 0..options.rolls {
-                let angle = std::f64::consts::TAU * roll as f64 / options.rolls as f64;
-                let orientation = UnitQuaternion::from_axis_angle(&direction, angle) * align;
-                for &depth in &depths {
-                    let pose = Pose::new(surface.point + direction.into_inner() * depth, orientation);
-                    let evaluation = tally
-                        .evaluate(evaluator, &pose)
-                        .map_err(DemonstrationError::Evaluate)?;
-                    if let Some(evaluation) = evaluation
-                        && evaluation.status == GraspStatus::Valid
-                        && best.is_none_or(|b| evaluation.quality > b.quality)
-                    {
-                        best = Some(Demonstration {
-                            pose,
-                            quality: evaluation.quality,
-                            surface_point: surface.point,
-                        });
-                    }
-                    if report(&stats, &tally, found.len()).is_break() {
-                        stats.searched += 1;
-                        return Err(DemonstrationError::Cancelled {
-                            found,
-                            stats: finish(stats, &tally),
-                        });
-                    }
-                }
+            }
+            if report(&stats, &tally, found.len()).is_break() {
+                stats.searched += 1;
+                return Err(DemonstrationError::Cancelled {
+                    found,
+                    stats: finish(stats, &tally),
+                });
             }
         }
         stats.searched += 1;
