@@ -1,5 +1,5 @@
 //! `graspmc`: learn grasps from demonstrations on the command line, evaluate and demonstrate
-//! grasps, inspect grippers and objects, and run the paper's experiment.
+//! grasps, inspect grippers and objects, make reference grasp sets, and run the experiments.
 //!
 //! A thin layer over the library: each subcommand is one module that parses its arguments,
 //! calls the library and writes what it returns. Poses go in and out as the pose CSV of
@@ -17,6 +17,7 @@ mod output;
 mod parallel;
 mod pose_csv;
 mod progress;
+mod reference;
 mod scene;
 mod seeds;
 
@@ -44,6 +45,7 @@ enum Command {
     Demos(demos::DemosArgs),
     Experiment(experiment::ExperimentArgs),
     Inspect(inspect::InspectArgs),
+    Reference(reference::ReferenceArgs),
 }
 
 fn main() {
@@ -54,6 +56,7 @@ fn main() {
         Command::Demos(args) => demos::run(&args),
         Command::Experiment(args) => experiment::run(&args),
         Command::Inspect(args) => inspect::run(&args),
+        Command::Reference(args) => reference::run(&args),
     };
     if let Err(error) = result {
         let kind = match error {

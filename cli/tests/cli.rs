@@ -783,3 +783,50 @@ fn exact_link_meshes_reaches_the_evaluator_of_every_evaluating_command() {
         "the exact and the fast evaluator agree on every pose"
     );
 }
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "searches 26,000 grasps: run in release")]
+fn reference_makes_a_set_once_and_reuses_it_while_its_settings_hold() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("reference.csv");
+    let make = |points: &str| {
+        graspmc_ok(&[
+            "reference",
+            "--object",
+            "pitcher",
+            "--surface-points",
+            points,
+            "--out",
+            path_arg(&out),
+        ])
+    };
+    let made = make("50");
+    assert!(
+        made.contains("made") && made.contains("26000 evaluations"),
+        "{made}"
+    );
+    assert!(made.contains("symmetry order 2"), "{made}");
+    let written = std::fs::read_to_string(&out).unwrap();
+    assert!(written.starts_with("# graspmc reference grasp set\n"));
+    assert!(written.contains("# surface_points = 50\n") && written.contains("# evaluations = 26000\n"));
+    let reused = make("50");
+    assert!(reused.contains("reused"), "{reused}");
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), written);
+    // Other settings: made again.
+    let remade = make("40");
+    assert!(
+        remade.contains("made") && remade.contains("20800 evaluations"),
+        "{remade}"
+    );
+    assert_fails(
+        &["reference", "--surface-points", "0", "--out", path_arg(&out)],
+        2,
+        "surface-points",
+    );
+    std::fs::write(&out, "# graspmc reference grasp set\n# nonsense\n").unwrap();
+    assert_fails(
+        &["reference", "--surface-points", "40", "--out", path_arg(&out)],
+        1,
+        "line 2",
+    );
+}

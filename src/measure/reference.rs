@@ -32,11 +32,12 @@ pub struct ReferenceOptions {
 }
 
 impl Default for ReferenceOptions {
-    /// 1,000 surface points with the demonstration search's default grid (13 directions up to
-    /// 40° from the normal, 8 rolls, 5 depths: 520 candidates a point), seed 0.
+    /// 10,000 surface points with the demonstration search's default grid (13 directions up
+    /// to 40° from the normal, 8 rolls, 5 depths: 520 candidates a point, 5.2 million in all),
+    /// seed 0.
     fn default() -> Self {
         Self {
-            surface_points: 1000,
+            surface_points: 10_000,
             grid: DemonstrationOptions::default(),
             seed: 0,
         }
