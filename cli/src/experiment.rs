@@ -1,4 +1,6 @@
-//! `graspmc experiment`: the paper's Table 2 and Fig. 2 on the bundled pitcher, pan and plate.
+//! `graspmc experiment`: the paper's Table 2 and Fig. 2 on the bundled pitcher, pan and plate
+//! (`--preset paper`, the default), or with `--budget N` the study at an equal budget of
+//! evaluations ([`budget`]).
 //!
 //! Per object: demonstrations ([`demonstrate`](graspmc::evaluate::demonstrate) with the
 //! default options, seeded per object); the random-walk baseline (`--rw-runs` runs, each its
@@ -7,6 +9,7 @@
 //! work's place in the study (object, bias, c or run), never from the order or the thread it
 //! runs on, so the results do not depend on `--threads`.
 
+mod budget;
 mod figures;
 mod files;
 mod table;
@@ -94,6 +97,27 @@ pub struct ExperimentArgs {
     /// thread count (on another CPU, see the README). They are printed either way.
     #[arg(long)]
     timings: bool,
+    /// The study: `paper`, the paper's Table 2 and Fig. 2 (the default without --budget)
+    #[arg(long, value_enum, conflicts_with = "budget")]
+    preset: Option<Preset>,
+    /// Run the equal-budget study instead: every method N evaluations a run, everything
+    /// counted, measured by coverage of a reference grasp set per object
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    budget: Option<u64>,
+    /// Runs per method and object in the budget study, each its own seed
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..))]
+    seeds: u64,
+    /// Surface points of each object's reference grasp set in the budget study (stored as
+    /// <out>/reference-<object>.csv and reused while its settings hold)
+    #[arg(long, default_value_t = 10_000, value_parser = clap::value_parser!(u64).range(1..))]
+    reference_points: u64,
+}
+
+/// A study that `--preset` names.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Preset {
+    /// The paper's study: Table 2 and Fig. 2 with its parameters.
+    Paper,
 }
 
 /// A learning method of the study: the baseline or Kameleon at one bias.
@@ -203,16 +227,9 @@ fn bias_index(bias: Bias) -> u64 {
         .expect("every bias is in Bias::ALL") as u64
 }
 
-/// Runs `graspmc experiment`.
-pub fn run(args: &ExperimentArgs) -> CliResult<()> {
-    let c_values = args.c_values.clone().unwrap_or_else(paper_c_values);
-    if let Some(bad) = c_values.iter().find(|c| !(c.is_finite() && **c >= 0.0)) {
-        return Err(CliError::Usage(format!(
-            "--c-values: {bad} is not a finite c >= 0"
-        )));
-    }
-    let threads = thread_count(args.threads.map(|t| t as usize));
-    let gripper = args.gripper.load()?;
+/// The objects `args` asks for, in order, each once: the bundled ones (all of them when
+/// neither --objects nor --mesh is given), then the meshes.
+fn study_objects(args: &ExperimentArgs) -> Vec<StudyObject> {
     let default_objects: Vec<String> = if args.meshes.is_empty() {
         OBJECT_NAMES.map(String::from).to_vec()
     } else {
@@ -226,6 +243,23 @@ pub fn run(args: &ExperimentArgs) -> CliResult<()> {
         }
     }
     names.extend((0..args.meshes.len()).map(StudyObject::Mesh));
+    names
+}
+
+/// Runs `graspmc experiment`.
+pub fn run(args: &ExperimentArgs) -> CliResult<()> {
+    if let Some(budget) = args.budget {
+        return budget::run(args, budget);
+    }
+    let c_values = args.c_values.clone().unwrap_or_else(paper_c_values);
+    if let Some(bad) = c_values.iter().find(|c| !(c.is_finite() && **c >= 0.0)) {
+        return Err(CliError::Usage(format!(
+            "--c-values: {bad} is not a finite c >= 0"
+        )));
+    }
+    let threads = thread_count(args.threads.map(|t| t as usize));
+    let gripper = args.gripper.load()?;
+    let names = study_objects(args);
     let mut biases: Vec<Bias> = Vec::new();
     for bias in args.biases.iter().map(|b| b.bias()) {
         if !biases.contains(&bias) {

@@ -830,3 +830,67 @@ fn reference_makes_a_set_once_and_reuses_it_while_its_settings_hold() {
         "line 2",
     );
 }
+
+/// `experiment --budget` holds every method to the budget, everything counted, and measures
+/// it against a reference set it stores and reuses.
+#[test]
+#[cfg_attr(debug_assertions, ignore = "runs a small experiment: run in release")]
+fn experiment_budget_holds_every_method_to_the_budget() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("results");
+    let study = || {
+        graspmc_ok(&[
+            "experiment",
+            "--budget",
+            "1500",
+            "--seeds",
+            "2",
+            "--reference-points",
+            "300",
+            "--objects",
+            "pitcher",
+            "--demo-count",
+            "3",
+            "--out",
+            path_arg(&out),
+        ])
+    };
+    let first = study();
+    assert!(first.contains("reference") && first.contains("made"), "{first}");
+    let (header, runs) = read_csv(&out.join("budget-runs.csv"));
+    assert_eq!(runs.len(), 3 * 2, "three methods, two seeds");
+    for run in &runs {
+        assert_eq!(run[column(&header, "evaluations")], "1500", "{run:?}");
+        let coverage: f64 = run[column(&header, "coverage")].parse().unwrap();
+        assert!((0.0..=1.0).contains(&coverage), "{run:?}");
+        let regions: usize = run[column(&header, "regions_visited")].parse().unwrap();
+        assert!(regions <= 3, "{run:?}");
+    }
+    let learners_found = runs
+        .iter()
+        .filter(|run| run[column(&header, "method")] != "random_near_surface")
+        .all(|run| run[column(&header, "found_grasps")].parse::<u64>().unwrap() > 0);
+    assert!(
+        learners_found,
+        "the learners start at valid demonstrations and find grasps"
+    );
+    for file in [
+        "budget.md",
+        "coverage.png",
+        "coverage.svg",
+        "reference-pitcher.csv",
+    ] {
+        assert!(out.join(file).is_file(), "{file}");
+    }
+    // Run again: the reference is reused, and the same seed gives the same runs.
+    let written = std::fs::read(out.join("budget-runs.csv")).unwrap();
+    let again = study();
+    assert!(again.contains("reused"), "{again}");
+    assert_eq!(std::fs::read(out.join("budget-runs.csv")).unwrap(), written);
+    assert_fails(&["experiment", "--budget", "0"], 2, "budget");
+    assert_fails(
+        &["experiment", "--budget", "10", "--preset", "paper"],
+        2,
+        "preset",
+    );
+}

@@ -40,7 +40,7 @@ fn register_font() {
 }
 
 /// A figure that can be drawn on any plotters backend.
-trait Figure {
+pub(super) trait Figure {
     /// Its size in pixels.
     fn size(&self) -> (u32, u32);
     /// Draws it on `root`.
@@ -48,12 +48,12 @@ trait Figure {
 }
 
 /// A drawing error as text.
-fn text<E: std::fmt::Display>(error: E) -> String {
+pub(super) fn text<E: std::fmt::Display>(error: E) -> String {
     error.to_string()
 }
 
 /// Draws `figure` into `<out>/<stem>.png` and `<out>/<stem>.svg`, each written atomically.
-fn save(figure: &impl Figure, out: &Path, stem: &str) -> CliResult<()> {
+pub(super) fn save(figure: &impl Figure, out: &Path, stem: &str) -> CliResult<()> {
     register_font();
     write_via(&out.join(format!("{stem}.png")), |temporary| {
         let root = BitMapBackend::new(temporary, figure.size()).into_drawing_area();
