@@ -178,11 +178,20 @@ fn a_reference_set_is_reproducible_valid_and_read_back_while_its_settings_hold()
             (GraspStatus::Valid, grasp.quality)
         );
     }
-    let again = ReferenceSet::build(&evaluator, &object, &options, "bundled × pitcher", |_| {
+    // The same on three threads.
+    let threaded = ReferenceOptions {
+        threads: 3,
+        ..options.clone()
+    };
+    let again = ReferenceSet::build(&evaluator, &object, &threaded, "bundled × pitcher", |_| {
         ControlFlow::Continue(())
     })
     .unwrap();
-    assert_eq!(set.grasps(), again.grasps());
+    assert_eq!(
+        (set.grasps(), set.evaluations()),
+        (again.grasps(), again.evaluations())
+    );
+    assert_eq!(set.settings(), again.settings());
 
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("reference.csv");

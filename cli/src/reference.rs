@@ -11,6 +11,7 @@ use graspmc::object::GraspObject;
 
 use crate::error::{CliError, CliResult};
 use crate::output::write_text;
+use crate::parallel::thread_count;
 use crate::scene::{EvaluatorArgs, GripperArgs, LoadedGripper, LoadedObject, ObjectArgs, evaluator};
 
 /// Make the reference grasp set of a gripper and an object: every valid grasp of a dense
@@ -37,6 +38,9 @@ pub struct ReferenceArgs {
     /// Make it again even when FILE holds a set made with the same settings
     #[arg(long)]
     force: bool,
+    /// Threads evaluating the candidates [default: all cores]; the set does not depend on it
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    threads: Option<u64>,
 }
 
 /// What names a scene in a reference set's settings: the gripper's files and the object's
@@ -149,6 +153,7 @@ pub fn run(args: &ReferenceArgs) -> CliResult<()> {
     let options = ReferenceOptions {
         surface_points: args.surface_points as usize,
         seed: args.seed,
+        threads: thread_count(args.threads.map(|t| t as usize)),
         ..ReferenceOptions::default()
     };
     let set = current_reference(

@@ -19,5 +19,5 @@ pub use demonstration::{
     DemonstrationStats, FALLBACK_DEPTH_RANGE, MAX_SURFACE_POINTS, demonstrate, demonstrate_with_progress,
     gripper_depth_range,
 };
-pub(crate) use demonstration::{SurfaceSampler, candidate_grasps, search_approach_axis};
+pub(crate) use demonstration::{SurfacePoint, SurfaceSampler, candidate_grasps, search_approach_axis};
 pub use evaluation::{EvaluateError, GraspEvaluation, GraspEvaluator, GraspStatus};

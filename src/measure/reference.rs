@@ -6,13 +6,17 @@ use std::ops::ControlFlow;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use nalgebra::{Unit, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::MeasureError;
 use crate::evaluate::{
-    DemonstrationOptions, EvaluationTally, GraspEvaluator, GraspStatus, SurfaceSampler, candidate_grasps,
-    search_approach_axis,
+    DemonstrationOptions, EvaluationTally, GraspEvaluator, GraspStatus, SurfacePoint, SurfaceSampler,
+    candidate_grasps, search_approach_axis,
 };
 use crate::object::GraspObject;
 use crate::pose::Pose;
@@ -29,17 +33,20 @@ pub struct ReferenceOptions {
     pub grid: DemonstrationOptions,
     /// Seed of the surface points' draw.
     pub seed: u64,
+    /// Threads evaluating the candidates (at least 1); the set does not depend on it.
+    pub threads: usize,
 }
 
 impl Default for ReferenceOptions {
     /// 10,000 surface points with the demonstration search's default grid (13 directions up
     /// to 40° from the normal, 8 rolls, 5 depths: 520 candidates a point, 5.2 million in all),
-    /// seed 0.
+    /// seed 0, one thread.
     fn default() -> Self {
         Self {
             surface_points: 10_000,
             grid: DemonstrationOptions::default(),
             seed: 0,
+            threads: 1,
         }
     }
 }
@@ -72,11 +79,13 @@ impl ReferenceOptions {
     }
 
     fn check(&self) -> Result<(), MeasureError> {
-        if self.surface_points == 0 {
-            return Err(MeasureError::InvalidOption {
-                parameter: "surface_points",
-                reason: "must be at least 1".to_owned(),
-            });
+        for (parameter, value) in [("surface_points", self.surface_points), ("threads", self.threads)] {
+            if value == 0 {
+                return Err(MeasureError::InvalidOption {
+                    parameter,
+                    reason: "must be at least 1".to_owned(),
+                });
+            }
         }
         self.grid.check().map_err(|reason| MeasureError::InvalidOption {
             parameter: "grid",
@@ -116,6 +125,60 @@ pub struct ReferenceSet {
     elapsed: Duration,
 }
 
+/// Surface points a thread searches between two progress reports.
+const POINTS_PER_BLOCK: usize = 16;
+
+/// The valid grasps of each point's grid and the evaluations it took, in the points' order,
+/// the points shared out over `threads` threads.
+fn search_points(
+    evaluator: &dyn GraspEvaluator,
+    points: &[SurfacePoint],
+    axis: &Unit<Vector3<f64>>,
+    depths: &[f64],
+    grid: &DemonstrationOptions,
+    threads: usize,
+) -> Result<Vec<(Vec<ReferenceGrasp>, u64)>, MeasureError> {
+    let search = |surface: &SurfacePoint| {
+        let mut tally = EvaluationTally::default();
+        let mut found = Vec::new();
+        for pose in candidate_grasps(surface, axis, depths, grid) {
+            let evaluation = tally.evaluate(evaluator, &pose).map_err(MeasureError::Evaluate)?;
+            if let Some(evaluation) = evaluation
+                && evaluation.status == GraspStatus::Valid
+            {
+                found.push(ReferenceGrasp {
+                    pose,
+                    quality: evaluation.quality,
+                });
+            }
+        }
+        Ok((found, tally.counts.total()))
+    };
+    let next = AtomicUsize::new(0);
+    let results: Mutex<Vec<Option<SearchedPoint>>> = Mutex::new((0..points.len()).map(|_| None).collect());
+    std::thread::scope(|scope| {
+        for _ in 0..threads.min(points.len()) {
+            scope.spawn(|| {
+                loop {
+                    let index = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(surface) = points.get(index) else { break };
+                    let result = search(surface);
+                    results.lock().unwrap_or_else(|poison| poison.into_inner())[index] = Some(result);
+                }
+            });
+        }
+    });
+    results
+        .into_inner()
+        .unwrap_or_else(|poison| poison.into_inner())
+        .into_iter()
+        .map(|result| result.expect("every point was searched"))
+        .collect()
+}
+
+/// What the search of one surface point found: its valid grasps and the evaluations it made.
+type SearchedPoint = Result<(Vec<ReferenceGrasp>, u64), MeasureError>;
+
 /// The first line of a reference file.
 const FILE_TITLE: &str = "# graspmc reference grasp set";
 /// The pose and quality columns of a reference file.
@@ -145,39 +208,35 @@ impl ReferenceSet {
         let axis = search_approach_axis(&options.grid, evaluator);
         let depths = options.grid.depths(evaluator);
         let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
-        let mut tally = EvaluationTally::default();
+        // The points first, in the order of the seeded draw (a draw on a degenerate triangle
+        // has no normal and is drawn again), then their grids, a block of points at a time
+        // across the threads, kept in the points' order.
+        let mut points = Vec::with_capacity(options.surface_points);
+        while points.len() < options.surface_points {
+            points.extend(sampler.draw(&mut rng));
+        }
         let mut grasps = Vec::new();
-        let mut done = 0;
-        while done < options.surface_points {
-            // A draw on a degenerate triangle has no normal: drawn again.
-            let Some(surface) = sampler.draw(&mut rng) else {
-                continue;
-            };
-            for pose in candidate_grasps(&surface, &axis, &depths, &options.grid) {
-                let evaluation = tally.evaluate(evaluator, &pose).map_err(MeasureError::Evaluate)?;
-                if let Some(evaluation) = evaluation
-                    && evaluation.status == GraspStatus::Valid
-                {
-                    grasps.push(ReferenceGrasp {
-                        pose,
-                        quality: evaluation.quality,
-                    });
+        let mut evaluations = 0;
+        let block = POINTS_PER_BLOCK * options.threads;
+        for (first, chunk) in points.chunks(block).enumerate() {
+            let searched = search_points(evaluator, chunk, &axis, &depths, &options.grid, options.threads)?;
+            for (offset, (found, spent)) in searched.into_iter().enumerate() {
+                grasps.extend(found);
+                evaluations += spent;
+                let report = ReferenceProgress {
+                    surface_points_done: first * block + offset + 1,
+                    surface_points: options.surface_points,
+                    grasps: grasps.len(),
+                };
+                if progress(&report).is_break() {
+                    return Err(MeasureError::Cancelled);
                 }
-            }
-            done += 1;
-            let report = ReferenceProgress {
-                surface_points_done: done,
-                surface_points: options.surface_points,
-                grasps: grasps.len(),
-            };
-            if progress(&report).is_break() {
-                return Err(MeasureError::Cancelled);
             }
         }
         Ok(Self {
             grasps,
             settings: options.settings(scene, evaluator),
-            evaluations: tally.counts.total(),
+            evaluations,
             elapsed: started.elapsed(),
         })
     }

@@ -123,8 +123,10 @@ pub fn run(args: &ExperimentArgs, budget: u64) -> CliResult<()> {
                 |_| ControlFlow::Continue(()),
             )?;
             let scene = scene_key(&args.gripper, &gripper, &object, &args.evaluator)?;
+            // The objects' references are searched side by side, the threads shared out.
             let options = ReferenceOptions {
                 surface_points: args.reference_points as usize,
+                threads: (threads / names.len()).max(1),
                 ..ReferenceOptions::default()
             };
             let path = args.out.join(format!("reference-{name}.csv"));
