@@ -13,4 +13,4 @@ pub use coverage::{Coverage, CoverageIndex, CoverageTolerance};
 pub use error::MeasureError;
 pub use random_search::random_near_surface;
 pub use reference::{ReferenceGrasp, ReferenceOptions, ReferenceProgress, ReferenceSet};
-pub use symmetry::{GraspSymmetry, MAX_SYMMETRY_ORDER};
+pub use symmetry::GraspSymmetry;

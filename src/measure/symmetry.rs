@@ -9,7 +9,7 @@ use crate::pose::Pose;
 
 /// The largest order of turn symmetry looked for: a hand with more fingers than this
 /// around its axis is taken to have the largest order that fits its fingers.
-pub const MAX_SYMMETRY_ORDER: usize = 8;
+const MAX_SYMMETRY_ORDER: usize = 8;
 
 /// Finger closures at which the fingers' geometry is compared (0 = open, 1 = closed): the
 /// symmetry must hold all along the closing, not only in one posture.
@@ -53,7 +53,7 @@ impl GraspSymmetry {
     }
 
     /// The symmetry of `gripper`'s fingers, derived from their geometry: the largest order
-    /// `k <= MAX_SYMMETRY_ORDER` such that the turn by `2π / k` about the approach axis
+    /// `k <= 8` such that the turn by `2π / k` about the approach axis
     /// (through the centre of the fingers' geometry) carries every finger's collision
     /// geometry onto a finger's, at the open, half-closed and closed postures. The geometry
     /// is compared by the corners of each collision shape's bounding box in its own frame,
