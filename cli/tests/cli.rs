@@ -394,6 +394,24 @@ fn demos_then_learn_write_outputs_that_agree_with_the_library() {
         visits += row[column(&header, "visits")].parse::<u64>().unwrap();
     }
     assert!(visits <= 60);
+    // Every valid grasp evaluated, beside the CSV: the chain's states among them unless they
+    // are demonstrations, numbered by the evaluations spent.
+    let (found_header, found) = read_csv(&dir.path().join("found.csv"));
+    assert_eq!(stats["found_grasps"].as_u64().unwrap() as usize, found.len());
+    assert!(
+        found.len() > rows.len(),
+        "{} found, {} learned",
+        found.len(),
+        rows.len()
+    );
+    let spent = stats["evaluations_spent"].as_u64().unwrap();
+    for row in &found {
+        let evaluation: u64 = row[column(&found_header, "evaluation")].parse().unwrap();
+        assert!((1..=spent).contains(&evaluation));
+        assert!(["sketch", "burn_in", "sampling"].contains(&row[column(&found_header, "phase")].as_str()));
+    }
+    assert_eq!(stats["demonstration_evaluations"].as_u64().unwrap(), 6);
+    assert!(summary.contains("valid grasps found in"), "{summary}");
     // The same seed gives the same grasps.
     let (csv2, json2) = (dir.path().join("again.csv"), dir.path().join("again.json"));
     learn(&csv2, &json2);
@@ -763,5 +781,116 @@ fn exact_link_meshes_reaches_the_evaluator_of_every_evaluating_command() {
     assert!(
         differs_from_fast > 0,
         "the exact and the fast evaluator agree on every pose"
+    );
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "searches 26,000 grasps: run in release")]
+fn reference_makes_a_set_once_and_reuses_it_while_its_settings_hold() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("reference.csv");
+    let make = |points: &str| {
+        graspmc_ok(&[
+            "reference",
+            "--object",
+            "pitcher",
+            "--surface-points",
+            points,
+            "--out",
+            path_arg(&out),
+        ])
+    };
+    let made = make("50");
+    assert!(
+        made.contains("made") && made.contains("26000 evaluations"),
+        "{made}"
+    );
+    assert!(made.contains("symmetry order 2"), "{made}");
+    let written = std::fs::read_to_string(&out).unwrap();
+    assert!(written.starts_with("# graspmc reference grasp set\n"));
+    assert!(written.contains("# surface_points = 50\n") && written.contains("# evaluations = 26000\n"));
+    let reused = make("50");
+    assert!(reused.contains("reused"), "{reused}");
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), written);
+    // Other settings: made again.
+    let remade = make("40");
+    assert!(
+        remade.contains("made") && remade.contains("20800 evaluations"),
+        "{remade}"
+    );
+    assert_fails(
+        &["reference", "--surface-points", "0", "--out", path_arg(&out)],
+        2,
+        "surface-points",
+    );
+    std::fs::write(&out, "# graspmc reference grasp set\n# nonsense\n").unwrap();
+    assert_fails(
+        &["reference", "--surface-points", "40", "--out", path_arg(&out)],
+        1,
+        "line 2",
+    );
+}
+
+/// `experiment --budget` holds every method to the budget, everything counted, and measures
+/// it against a reference set it stores and reuses.
+#[test]
+#[cfg_attr(debug_assertions, ignore = "runs a small experiment: run in release")]
+fn experiment_budget_holds_every_method_to_the_budget() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("results");
+    let study = || {
+        graspmc_ok(&[
+            "experiment",
+            "--budget",
+            "1500",
+            "--seeds",
+            "2",
+            "--reference-points",
+            "300",
+            "--objects",
+            "pitcher",
+            "--demo-count",
+            "3",
+            "--out",
+            path_arg(&out),
+        ])
+    };
+    let first = study();
+    assert!(first.contains("reference") && first.contains("made"), "{first}");
+    let (header, runs) = read_csv(&out.join("budget-runs.csv"));
+    assert_eq!(runs.len(), 3 * 2, "three methods, two seeds");
+    for run in &runs {
+        assert_eq!(run[column(&header, "evaluations")], "1500", "{run:?}");
+        let coverage: f64 = run[column(&header, "coverage")].parse().unwrap();
+        assert!((0.0..=1.0).contains(&coverage), "{run:?}");
+        let regions: usize = run[column(&header, "regions_visited")].parse().unwrap();
+        assert!(regions <= 3, "{run:?}");
+    }
+    let learners_found = runs
+        .iter()
+        .filter(|run| run[column(&header, "method")] != "random_near_surface")
+        .all(|run| run[column(&header, "found_grasps")].parse::<u64>().unwrap() > 0);
+    assert!(
+        learners_found,
+        "the learners start at valid demonstrations and find grasps"
+    );
+    for file in [
+        "budget.md",
+        "coverage.png",
+        "coverage.svg",
+        "reference-pitcher.csv",
+    ] {
+        assert!(out.join(file).is_file(), "{file}");
+    }
+    // Run again: the reference is reused, and the same seed gives the same runs.
+    let written = std::fs::read(out.join("budget-runs.csv")).unwrap();
+    let again = study();
+    assert!(again.contains("reused"), "{again}");
+    assert_eq!(std::fs::read(out.join("budget-runs.csv")).unwrap(), written);
+    assert_fails(&["experiment", "--budget", "0"], 2, "budget");
+    assert_fails(
+        &["experiment", "--budget", "10", "--preset", "paper"],
+        2,
+        "preset",
     );
 }
