@@ -187,6 +187,9 @@ class Learner:
         """Runs the chain; ``progress(**report)`` after every iteration, True stops it."""
     def grasps(self) -> Dict[str, NDArray[Any]]:
         """poses (G, 7), qualities (G,), visits (G,), first_iterations (G,)."""
+    def found(self) -> Dict[str, Any]:
+        """Every distinct valid grasp evaluated: poses (F, 7), qualities (F,), evaluations (F,),
+        phases (list of "sketch", "burn_in", "sampling")."""
     def chain(self) -> Dict[str, _Float]:
         """poses (C, 7), qualities (C,)."""
     def stats(self) -> Dict[str, Any]: ...

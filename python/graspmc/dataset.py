@@ -16,6 +16,10 @@ File ``<object>__<gripper>.h5``::
     /grasps/qualities/epsilon (G,) Ferrari-Canny ε of each learned grasp
     /grasps/visits            (G,) post-burn-in iterations the chain spent there
     /grasps/first_iteration   (G,) the iteration that first reached it
+    /found/transforms, /found/poses, /found/qualities/epsilon: every distinct valid grasp the
+        learner evaluated (sketch, burn-in, chain proposals accepted or not), F of them;
+    /found/evaluation         (F,) evaluations spent when it was first evaluated (from 1)
+    /found/phase              (F,) "sketch", "burn_in" or "sampling"
     /demonstrations/transforms, /demonstrations/poses, /demonstrations/qualities/epsilon,
     /demonstrations/surface_points (D, 3)
     /object   attrs: file, unit_scale, center_of_mass, torque_scale, volume (NaN if open)
@@ -166,12 +170,19 @@ def make_pair(pair: Pair, out_dir: Path, settings: Settings) -> Path:
             "visits": np.zeros(0, dtype=np.uint64),
             "first_iterations": np.zeros(0, dtype=np.uint64),
         }
+        found = {
+            "poses": np.zeros((0, 7)),
+            "qualities": np.zeros(0),
+            "evaluations": np.zeros(0, dtype=np.uint64),
+            "phases": [],
+        }
     else:
         status = "complete" if demos.outcome == "complete" else "too_few_demonstrations"
         options = dict(settings.learner, seed=seeds["learner_seed"], sketch_seed=seeds["sketch_seed"])
         learner = graspmc.Learner(evaluator, demos.poses, **options)
         learner.run(settings.iterations)
         grasps = learner.grasps()
+        found = learner.found()
         statistics["learner"] = _without_timings(learner.stats())
 
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -188,6 +199,10 @@ def make_pair(pair: Pair, out_dir: Path, settings: Settings) -> Path:
             _write_poses(group, grasps["poses"], grasps["qualities"])
             group.create_dataset("visits", data=grasps["visits"])
             group.create_dataset("first_iteration", data=grasps["first_iterations"])
+            group = f.create_group("found")
+            _write_poses(group, found["poses"], found["qualities"])
+            group.create_dataset("evaluation", data=found["evaluations"])
+            group.create_dataset("phase", data=np.array(found["phases"], dtype="S8"))
             group = f.create_group("demonstrations")
             _write_poses(group, demos.poses, demos.qualities)
             group.create_dataset("surface_points", data=demos.surface_points.reshape(-1, 3))

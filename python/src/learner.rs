@@ -7,6 +7,7 @@ use std::sync::{Arc, Mutex};
 use graspmc::evaluate::GraspEvaluator;
 use graspmc::learner::{
     Bias, Learner as CoreLearner, LearnerError, LearnerOptions, LearnerStats, RegionCovariances, RunEnd,
+    SearchPhase,
 };
 use graspmc::sampler::MoveCounts;
 use nalgebra::DMatrix;
@@ -115,6 +116,15 @@ fn moves_dict<'py>(py: Python<'py>, moves: &MoveCounts) -> PyResult<Bound<'py, P
     Ok(dict)
 }
 
+/// The name Python gives a learner's phase.
+fn phase_name(phase: SearchPhase) -> &'static str {
+    match phase {
+        SearchPhase::Sketch => "sketch",
+        SearchPhase::BurnIn => "burn_in",
+        SearchPhase::Sampling => "sampling",
+    }
+}
+
 fn stats_dict<'py>(py: Python<'py>, stats: &LearnerStats) -> PyResult<Bound<'py, PyDict>> {
     let dict = PyDict::new(py);
     dict.set_item("burn_in", moves_dict(py, &stats.sampler.burn_in)?)?;
@@ -133,6 +143,9 @@ fn stats_dict<'py>(py: Python<'py>, stats: &LearnerStats) -> PyResult<Bound<'py,
         stats.sketch_evaluating_time.as_secs_f64(),
     )?;
     dict.set_item("distinct_grasps", stats.distinct_grasps)?;
+    dict.set_item("found_grasps", stats.found_grasps)?;
+    dict.set_item("evaluations_spent", stats.evaluations_spent)?;
+    dict.set_item("demonstration_evaluations", stats.demonstration_evaluations)?;
     dict.set_item("grasp_spread", stats.grasp_spread)?;
     dict.set_item("kernel_width", stats.kernel_width)?;
     dict.set_item("scale", stats.scale)?;
@@ -234,6 +247,26 @@ impl Learner {
         dict.set_item("visits", visits.into_pyarray(py))?;
         let first: Vec<u64> = grasps.iter().map(|g| g.first_iteration).collect();
         dict.set_item("first_iterations", first.into_pyarray(py))?;
+        Ok(dict)
+    }
+
+    /// Every distinct valid grasp the learner evaluated (the sketch's walk, burn-in and the
+    /// chain's proposals, accepted or not; never the demonstrations), in the order first
+    /// evaluated, as a dict of arrays: poses (F, 7), qualities (F,), evaluations (F,: how many
+    /// evaluations had been spent when it was first evaluated, from 1) and phases (a list of
+    /// "sketch", "burn_in" or "sampling").
+    fn found<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let found = py.detach(|| self.lock().map(|learner| learner.found().to_vec()))?;
+        let dict = PyDict::new(py);
+        dict.set_item("poses", poses_array(py, found.iter().map(|g| g.pose)))?;
+        dict.set_item(
+            "qualities",
+            float_array(py, found.iter().map(|g| g.quality).collect()),
+        )?;
+        let evaluations: Vec<u64> = found.iter().map(|g| g.evaluation).collect();
+        dict.set_item("evaluations", evaluations.into_pyarray(py))?;
+        let phases: Vec<&str> = found.iter().map(|g| phase_name(g.phase)).collect();
+        dict.set_item("phases", phases)?;
         Ok(dict)
     }
 

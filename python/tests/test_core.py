@@ -306,11 +306,21 @@ def test_learner_learns_valid_grasps_deterministically(franka_on_pitcher, pitche
     # Every learned grasp is valid for the evaluator, with the ε the learner recorded.
     checked = franka_on_pitcher.evaluate(grasps["poses"])
     np.testing.assert_array_equal(checked.statuses, 0)
-    np.testing.assert_allclose(checked.epsilons, grasps["qualities"], rtol=1e-9)
+    np.testing.assert_array_equal(checked.epsilons, grasps["qualities"])
     stats = first.stats()
     assert stats["distinct_grasps"] == len(grasps["qualities"])
     assert stats["sampling"]["iterations"] == 150 and stats["burn_in"]["iterations"] == 30
     assert first.chain()["poses"].shape == (150, 7)
+    # Every valid grasp evaluated, the chain's among them, each valid with its recorded ε,
+    # found in order within the evaluations spent.
+    found = first.found()
+    assert len(found["qualities"]) == stats["found_grasps"] >= len(grasps["qualities"])
+    assert set(found["phases"]) <= {"sketch", "burn_in", "sampling"} and "sampling" in found["phases"]
+    assert (np.diff(found["evaluations"].astype(np.int64)) >= 0).all()
+    assert 1 <= found["evaluations"][0] and found["evaluations"][-1] <= stats["evaluations_spent"]
+    checked = franka_on_pitcher.evaluate(found["poses"])
+    np.testing.assert_array_equal(checked.statuses, 0)
+    np.testing.assert_array_equal(checked.epsilons, found["qualities"])
     # Runs continue the chain: 100 + 50 iterations give the chain of 150.
     second = small_learner(franka_on_pitcher, pitcher_demonstrations)
     second.run(100)

@@ -63,6 +63,10 @@ def test_local_run_writes_one_complete_file_per_pair(local_run, meshes, gripper)
             statistics = json.loads(f.attrs["statistics"])
             assert statistics["learner"]["distinct_grasps"] == len(poses)
             assert f["grasps/visits"][()].sum() == 100
+            found = f["found/poses"][()]
+            assert len(found) == statistics["learner"]["found_grasps"] >= len(poses)
+            assert f["found/evaluation"][()][-1] <= statistics["learner"]["evaluations_spent"]
+            assert set(f["found/phase"][()]) <= {b"sketch", b"burn_in", b"sampling"}
             mesh = f["object"].attrs["file"]
             assert f["gripper"].attrs["spec_toml"].count("[[finger]]") == 2
         # The learned grasps are valid grasps of the object for the gripper.
