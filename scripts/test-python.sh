@@ -5,7 +5,8 @@
 #   scripts/test-python.sh        then `pip install .` with the ci profile and the workspace's
 #                                 target folder, so that maturin builds only the PyO3 crate
 #                                 python/ over the library the Rust tests built, and pytest on
-#                                 python/tests (the local Ray cluster tests included)
+#                                 python/tests (the local Ray cluster tests and the
+#                                 command line's `graspmc dataset` included)
 set -euo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -20,6 +21,10 @@ fi
 # The build backend (maturin) comes from PyPI in pip's isolated build environment, as for
 # `pip install .` on a fresh machine.
 MATURIN_PEP517_ARGS="--profile ci --locked" "${pip[@]}" install --no-deps --force-reinstall .
+# `graspmc dataset` of the command line runs the package: its test needs the binary (built
+# already by the Rust tests in test-all.sh; built here when run alone).
+cargo build --locked --profile ci --package graspmc-cli --bin graspmc
+export GRASPMC_BIN="$root/target/ci/graspmc"
 # From the tests' folder, so that `import graspmc` is the installed package.
 cd "$root/python/tests"
 "$venv/bin/python" -m pytest -q -p no:cacheprovider .

@@ -1,11 +1,13 @@
 //! `graspmc`: learn grasps from demonstrations on the command line, evaluate and demonstrate
-//! grasps, inspect grippers and objects, make reference grasp sets, and run the experiments.
+//! grasps, inspect grippers and objects, make reference grasp sets, run the experiments, and
+//! make grasp datasets (through the Python package).
 //!
 //! A thin layer over the library: each subcommand is one module that parses its arguments,
 //! calls the library and writes what it returns. Poses go in and out as the pose CSV of
 //! [`pose_csv`].
 
 mod csv;
+mod dataset;
 mod demos;
 mod error;
 mod evaluate;
@@ -46,6 +48,7 @@ enum Command {
     Experiment(experiment::ExperimentArgs),
     Inspect(inspect::InspectArgs),
     Reference(reference::ReferenceArgs),
+    Dataset(dataset::DatasetArgs),
 }
 
 fn main() {
@@ -57,6 +60,7 @@ fn main() {
         Command::Experiment(args) => experiment::run(&args),
         Command::Inspect(args) => inspect::run(&args),
         Command::Reference(args) => reference::run(&args),
+        Command::Dataset(args) => dataset::run(&args),
     };
     if let Err(error) = result {
         let kind = match error {

@@ -894,3 +894,20 @@ fn experiment_budget_holds_every_method_to_the_budget() {
         "preset",
     );
 }
+
+#[test]
+fn dataset_without_a_python_that_has_the_package_says_what_it_needs() {
+    // The whole command runs in the Python package's tests (python/tests/test_dataset.py),
+    // where the package is installed; here only what a machine without it is told.
+    let missing = tempfile::tempdir().unwrap().path().join("no-such-python");
+    let output = Command::new(env!("CARGO_BIN_EXE_graspmc"))
+        .args(["dataset", "meshes", "--gripper", "hand.urdf", "--out", "out"])
+        .env("GRASPMC_PYTHON", &missing)
+        .output()
+        .expect("the graspmc binary runs");
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(1), "{message}");
+    assert!(message.contains("no-such-python"), "{message}");
+    assert!(message.contains("pip install ."), "{message}");
+    assert!(message.contains("GRASPMC_PYTHON"), "{message}");
+}

@@ -4,6 +4,8 @@ cluster of 2 worker processes giving the same files, also when a worker is kille
 import json
 import os
 import signal
+import subprocess
+import sys
 import threading
 import time
 from pathlib import Path
@@ -43,6 +45,25 @@ def local_run(meshes, gripper, tmp_path_factory) -> Path:
 
 def file_bytes(folder: Path) -> dict:
     return {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
+
+
+def test_the_graspmc_command_line_makes_the_same_files(local_run, meshes, gripper, tmp_path):
+    """`graspmc dataset` (the Rust command line, which runs this package's graspmc.dataset)."""
+    binary = os.environ.get("GRASPMC_BIN")
+    assert binary, "set GRASPMC_BIN to the graspmc binary (scripts/test-python.sh does)"
+    out = tmp_path / "cli"
+    args = [binary, "dataset", str(meshes), "--gripper", str(gripper), "--out", str(out), *SETTINGS]
+    environment = dict(os.environ, GRASPMC_PYTHON=sys.executable)
+    subprocess.run(args, check=True, env=environment)
+    assert file_bytes(out) == file_bytes(local_run)
+    # Its usage errors are graspmc.dataset's, exit code 2.
+    refused = subprocess.run(
+        [binary, "dataset", str(meshes), "--gripper", str(gripper), "--out", str(tmp_path / "refused"), "--no-such-flag"],
+        env=environment,
+        capture_output=True,
+        text=True,
+    )
+    assert refused.returncode == 2 and "--no-such-flag" in refused.stderr
 
 
 def test_local_run_writes_one_complete_file_per_pair(local_run, meshes, gripper):
