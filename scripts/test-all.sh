@@ -245,6 +245,6 @@ in_parallel "memcheck bullet_agreement --show 0" "memcheck dart_evaluator 20" \
 # Last: maturin builds the PyO3 crate with the extension-module setting, which the cargo builds
 # above do not have, so here it is rebuilt once (the library is not).
 step "the Python package: pip install . (ci profile) into a venv, then pytest"
-bash scripts/test-python.sh
+GRASPMC_BIN="$root/target/ci/graspmc" bash scripts/test-python.sh
 
 step "done: every step passed in $((SECONDS - started)) s"

@@ -21,10 +21,13 @@ fi
 # The build backend (maturin) comes from PyPI in pip's isolated build environment, as for
 # `pip install .` on a fresh machine.
 MATURIN_PEP517_ARGS="--profile ci --locked" "${pip[@]}" install --no-deps --force-reinstall .
-# `graspmc dataset` of the command line runs the package: its test needs the binary (built
-# already by the Rust tests in test-all.sh; built here when run alone).
-cargo build --locked --profile ci --package graspmc-cli --bin graspmc
-export GRASPMC_BIN="$root/target/ci/graspmc"
+# `graspmc dataset` of the command line runs the package: its test needs the binary.
+# test-all.sh names the one its Rust tests built (GRASPMC_BIN); run alone, this builds it
+# (selecting the CLI package alone resolves other features, so test-all.sh must not).
+if [ -z "${GRASPMC_BIN:-}" ]; then
+  cargo build --locked --profile ci --package graspmc-cli --bin graspmc
+  export GRASPMC_BIN="$root/target/ci/graspmc"
+fi
 # From the tests' folder, so that `import graspmc` is the installed package.
 cd "$root/python/tests"
 "$venv/bin/python" -m pytest -q -p no:cacheprovider .
