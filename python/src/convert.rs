@@ -6,7 +6,7 @@ use std::fmt::Display;
 
 use graspmc::pose::Pose;
 use graspmc::quality::Contact;
-use nalgebra::Vector3;
+use nalgebra::{DMatrix, Vector3};
 use numpy::ndarray::{Array1, Array2};
 use numpy::{Element, IntoPyArray, PyArray1, PyArray2, PyReadonlyArrayDyn};
 use pyo3::exceptions::{PyException, PyTypeError, PyValueError};
@@ -252,5 +252,34 @@ pub fn read_contacts(value: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<Conta
                 Vector3::new(row[3], row[4], row[5]),
             )
         })
+        .collect())
+}
+
+/// The `(count, dimension, dimension)` array of the option `option` of `owner` ("learner",
+/// "sampler") as matrices; `count: None` takes any number of them (shown as `N`).
+pub fn read_square_matrices(
+    value: &Bound<'_, PyAny>,
+    owner: &str,
+    option: &str,
+    count: Option<usize>,
+    dimension: usize,
+) -> PyResult<Vec<DMatrix<f64>>> {
+    let array = FloatArray::read(value, option)?;
+    let shape_holds = array.shape.len() == 3
+        && count.is_none_or(|count| array.shape[0] == count)
+        && array.shape[1] == dimension
+        && array.shape[2] == dimension;
+    if !shape_holds {
+        let count = count.map_or_else(|| "N".to_string(), |count| count.to_string());
+        return Err(PyValueError::new_err(format!(
+            "{owner} option `{option}` must have shape ({count}, {dimension}, {dimension}), not {:?}",
+            array.shape
+        )));
+    }
+    let array = array.finite(option)?;
+    Ok(array
+        .values
+        .chunks_exact(dimension * dimension)
+        .map(|block| DMatrix::from_row_slice(dimension, dimension, block))
         .collect())
 }

@@ -10,15 +10,14 @@ use graspmc::learner::{
     SearchPhase,
 };
 use graspmc::sampler::MoveCounts;
-use nalgebra::DMatrix;
 use numpy::IntoPyArray;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::convert::{
-    FloatArray, call_error, clear_callback_error, float_array, invalid_argument, library_error, poses_array,
-    read_poses, take_callback_error,
+    call_error, clear_callback_error, float_array, invalid_argument, library_error, poses_array, read_poses,
+    read_square_matrices, take_callback_error,
 };
 use crate::evaluator::{Evaluator, counts_dict, progress_says_stop};
 use crate::options::Keywords;
@@ -72,28 +71,17 @@ fn learner_options(options: Option<&Bound<'_, PyDict>>) -> PyResult<LearnerOptio
     keywords.set("dart_probability", &mut settings.dart_probability)?;
     keywords.set("dart_radius", &mut settings.dart_radius)?;
     if let Some(covariances) = keywords.take::<Bound<'_, PyAny>>("region_covariances")? {
-        settings.region_covariances = RegionCovariances::Given(read_covariances(&covariances)?);
+        settings.region_covariances = RegionCovariances::Given(read_square_matrices(
+            &covariances,
+            "learner",
+            "region_covariances",
+            None,
+            6,
+        )?);
     }
     keywords.set("seed", &mut settings.seed)?;
     keywords.finish()?;
     Ok(settings)
-}
-
-/// `(N, 6, 6)` covariances, one per demonstration.
-fn read_covariances(value: &Bound<'_, PyAny>) -> PyResult<Vec<DMatrix<f64>>> {
-    let array = FloatArray::read(value, "region_covariances")?;
-    if !(array.shape.len() == 3 && array.shape[1] == 6 && array.shape[2] == 6) {
-        return Err(PyValueError::new_err(format!(
-            "learner option `region_covariances` must have shape (N, 6, 6), not {:?}",
-            array.shape
-        )));
-    }
-    let array = array.finite("region_covariances")?;
-    Ok(array
-        .values
-        .chunks_exact(36)
-        .map(|block| DMatrix::from_row_slice(6, 6, block))
-        .collect())
 }
 
 /// A learner error as an exception: an option or demonstration refused is an

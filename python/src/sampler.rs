@@ -10,7 +10,7 @@ use graspmc::sampler::{
     SamplerError, SamplerParams, default_scale,
 };
 use graspmc::space::{EuclideanSpace, StateSpace};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -19,7 +19,7 @@ use pyo3::types::PyDict;
 
 use crate::convert::{
     FloatArray, call_error, clear_callback_error, float_array, invalid_argument, keep_callback_error,
-    library_error,
+    library_error, read_square_matrices,
 };
 use crate::options::Keywords;
 
@@ -117,7 +117,7 @@ fn sampler_params(
         };
         let modes: Vec<DVector<f64>> = modes.chunks().map(DVector::from_column_slice).collect();
         let covariances = covariances
-            .map(|value| read_covariances(&value, modes.len(), dim))
+            .map(|value| read_square_matrices(&value, "sampler", "dart_covariances", Some(modes.len()), dim))
             .transpose()?;
         let defaults = DartingParams::new(modes);
         params.darting = Some(DartingParams {
@@ -128,23 +128,6 @@ fn sampler_params(
         });
     }
     Ok(params)
-}
-
-/// `(M, d, d)` covariances, one per dart mode.
-fn read_covariances(value: &Bound<'_, PyAny>, modes: usize, dim: usize) -> PyResult<Vec<DMatrix<f64>>> {
-    let array = FloatArray::read(value, "dart_covariances")?;
-    if array.shape != [modes, dim, dim] {
-        return Err(PyValueError::new_err(format!(
-            "sampler option `dart_covariances` must have shape ({modes}, {dim}, {dim}), not {:?}",
-            array.shape
-        )));
-    }
-    let array = array.finite("dart_covariances")?;
-    Ok(array
-        .values
-        .chunks_exact(dim * dim)
-        .map(|block| DMatrix::from_row_slice(dim, dim, block))
-        .collect())
 }
 
 /// A sampler error as an exception: a parameter refused is an `InvalidArgument`; an
