@@ -39,21 +39,34 @@ const TAYLOR: [f64; 14] = [
     1.0,
 ];
 
-/// `e^x`: 0 below about −745.13, infinity above about 709.78, NaN for NaN, and subnormal
-/// results rounded once.
+/// `e^x` of each of the `N` values, in place: 0 below about −745.13, infinity above about
+/// 709.78, NaN for NaN, and subnormal results rounded once. Each step is taken for all values
+/// at once, so that `N` independent chains of the long polynomial interleave (a loop of one
+/// value at a time waits on each step's latency); a value's result does not depend on `N`.
 #[inline(always)]
-pub(crate) fn exp(x: f64) -> f64 {
-    let x = x.clamp(ARGUMENT_RANGE.0, ARGUMENT_RANGE.1);
-    let shifted = x * std::f64::consts::LOG2_E + SHIFTER;
-    let k = shifted - SHIFTER;
-    let r = (x - k * LN2_HIGH) - k * LN2_LOW;
-    let polynomial = TAYLOR.iter().fold(0.0, |sum, c| sum * r + c);
+pub(crate) fn exp_in_place<const N: usize>(values: &mut [f64; N]) {
+    let mut k = [0.0; N];
+    let mut r = [0.0; N];
+    for ((value, k), r) in values.iter().zip(&mut k).zip(&mut r) {
+        let x = value.clamp(ARGUMENT_RANGE.0, ARGUMENT_RANGE.1);
+        let shifted = x * std::f64::consts::LOG2_E + SHIFTER;
+        *k = shifted - SHIFTER;
+        *r = (x - *k * LN2_HIGH) - *k * LN2_LOW;
+    }
+    let mut polynomial = [TAYLOR[0]; N];
+    for c in &TAYLOR[1..] {
+        for (sum, r) in polynomial.iter_mut().zip(&r) {
+            *sum = *sum * r + c;
+        }
+    }
     // 2^k as 2^(k − j) · 2^j with j = round(k/2): both factors are normal for |k| ≤ 1077, and
     // the product rounds once, into the subnormals if it must.
-    let half_shifted = k * 0.5 + SHIFTER;
-    let half = half_shifted - SHIFTER;
-    let rest_shifted = (k - half) + SHIFTER;
-    polynomial * power_of_two(rest_shifted) * power_of_two(half_shifted)
+    for ((value, k), polynomial) in values.iter_mut().zip(&k).zip(&polynomial) {
+        let half_shifted = k * 0.5 + SHIFTER;
+        let half = half_shifted - SHIFTER;
+        let rest_shifted = (k - half) + SHIFTER;
+        *value = polynomial * power_of_two(rest_shifted) * power_of_two(half_shifted);
+    }
 }
 
 /// `2^j` for the integer `j` (`|j| ≤ 1022`) that `shifted = j + SHIFTER` holds.
@@ -69,6 +82,12 @@ fn power_of_two(shifted: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn exp(x: f64) -> f64 {
+        let mut value = [x];
+        exp_in_place(&mut value);
+        value[0]
+    }
 
     /// The distance from `a` to `b` in units in the last place of `b`.
     fn ulps(a: f64, b: f64) -> f64 {
@@ -103,6 +122,14 @@ mod tests {
             worst.0,
             worst.1
         );
+    }
+
+    #[test]
+    fn a_value_in_a_group_has_its_own_result() {
+        let mut values: [f64; 16] = std::array::from_fn(|i| i as f64 * 47.3 - 380.0);
+        let expected = values.map(exp);
+        exp_in_place(&mut values);
+        assert_eq!(values.map(f64::to_bits), expected.map(f64::to_bits));
     }
 
     #[test]

@@ -3,7 +3,7 @@
 use nalgebra::DVector;
 
 use super::Kernel;
-use super::exponential::exp;
+use super::exponential::exp_in_place;
 use super::kernel_function::checked_width;
 use super::wide_vectors::with_wide_vectors;
 
@@ -28,10 +28,16 @@ impl GaussianKernel {
         }
     }
 
-    /// `k/σ²` at squared distance `distance_squared`: the gradient is this times `z − x`.
-    #[inline]
-    fn gradient_factor(&self, distance_squared: f64) -> f64 {
-        exp(-0.5 * distance_squared * self.inverse_variance) * self.inverse_variance
+    /// Replaces each squared distance with `k/σ²` there: the gradient is this times `z − x`.
+    #[inline(always)]
+    fn gradient_factors<const N: usize>(&self, distances_squared: &mut [f64; N]) {
+        for value in distances_squared.iter_mut() {
+            *value = -0.5 * *value * self.inverse_variance;
+        }
+        exp_in_place(distances_squared);
+        for value in distances_squared.iter_mut() {
+            *value *= self.inverse_variance;
+        }
     }
 }
 
@@ -60,7 +66,8 @@ impl Kernel<DVector<f64>> for GaussianKernel {
             *g = b - a;
             distance_squared += *g * *g;
         }
-        let factor = self.gradient_factor(distance_squared);
+        let mut factor = distance_squared;
+        self.gradient_factors(std::array::from_mut(&mut factor));
         gradient.iter_mut().for_each(|g| *g *= factor);
     }
 
@@ -80,7 +87,8 @@ impl Kernel<DVector<f64>> for GaussianKernel {
     /// The same values as [`Kernel::gradient`] point by point, in passes over the contiguous
     /// coordinates that the compiler vectorises, a block of points at a time (which keeps the
     /// block in the first-level cache): the differences `z_i − x` coordinate by coordinate with
-    /// the squared distances summed alongside, then each column times `k(x, z_i)/σ²`.
+    /// the squared distances summed alongside, the factors `k(x, z_i)/σ²` a group of
+    /// [`EXPONENTIAL_GROUP`] at a time, then each column times them.
     fn subsample_gradients(
         &self,
         x: &DVector<f64>,
@@ -100,20 +108,28 @@ impl Kernel<DVector<f64>> for GaussianKernel {
                     let block = start..(start + GRADIENT_BLOCK).min(count);
                     let mut factors = [0.0; GRADIENT_BLOCK];
                     let factors = &mut factors[..block.len()];
-                    for (j, x_j) in x.iter().enumerate() {
-                        let column = &mut columns[j * count..][block.clone()];
-                        let coordinates = &layout[j * count..][block.clone()];
-                        for ((g, z), distance_squared) in
-                            column.iter_mut().zip(coordinates).zip(factors.iter_mut())
-                        {
-                            *g = z - x_j;
-                            *distance_squared += *g * *g;
-                        }
+                    let coordinates = |j: usize| &layout[j * count..][block.clone()];
+                    let whole = x.len() - x.len() % 4;
+                    for first in (0..whole).step_by(4) {
+                        let quad: [&[f64]; 4] = std::array::from_fn(|k| coordinates(first + k));
+                        let x_quad = std::array::from_fn(|k| x[first + k]);
+                        add_squared_differences(factors, &quad, &x_quad);
                     }
-                    factors.iter_mut().for_each(|f| *f = self.gradient_factor(*f));
-                    for j in 0..x.len() {
-                        let column = &mut columns[j * count..][block.clone()];
-                        column.iter_mut().zip(&*factors).for_each(|(g, f)| *g *= f);
+                    for j in whole..x.len() {
+                        add_squared_differences(factors, &[coordinates(j)], &[x[j]]);
+                    }
+                    let (groups, rest) = factors.as_chunks_mut::<EXPONENTIAL_GROUP>();
+                    for group in groups {
+                        self.gradient_factors(group);
+                    }
+                    for factor in rest {
+                        self.gradient_factors(std::array::from_mut(factor));
+                    }
+                    for (j, (column, x_j)) in columns.chunks_exact_mut(count).zip(x.iter()).enumerate() {
+                        let gradients = column[block.clone()].iter_mut().zip(coordinates(j));
+                        for ((g, z), f) in gradients.zip(&*factors) {
+                            *g = (z - x_j) * f;
+                        }
                     }
                 }
             },
@@ -121,8 +137,31 @@ impl Kernel<DVector<f64>> for GaussianKernel {
     }
 }
 
+/// Adds `(z_j − x_j)²` for the `N` coordinates `j` in turn to each point's squared distance:
+/// `coordinates[j]` holds coordinate `j` of the points, as many as `distances_squared`.
+#[inline(always)]
+fn add_squared_differences<const N: usize>(
+    distances_squared: &mut [f64],
+    coordinates: &[&[f64]; N],
+    x: &[f64; N],
+) {
+    let coordinates = coordinates.map(|column| &column[..distances_squared.len()]);
+    for (i, distance_squared) in distances_squared.iter_mut().enumerate() {
+        let mut sum = *distance_squared;
+        for (column, x_j) in coordinates.iter().zip(x) {
+            let difference = column[i] - x_j;
+            sum += difference * difference;
+        }
+        *distance_squared = sum;
+    }
+}
+
 /// The points per block of [`GaussianKernel`]'s [`Kernel::subsample_gradients`].
 const GRADIENT_BLOCK: usize = 256;
+
+/// The factors computed together in [`GaussianKernel`]'s [`Kernel::subsample_gradients`]: four
+/// AVX2 vectors, whose exponentials' long chains of dependent operations interleave.
+const EXPONENTIAL_GROUP: usize = 16;
 
 #[cfg(test)]
 mod tests {
