@@ -86,9 +86,9 @@ impl Kernel<DVector<f64>> for GaussianKernel {
 
     /// The same values as [`Kernel::gradient`] point by point, in passes over the contiguous
     /// coordinates that the compiler vectorises, a block of points at a time (which keeps the
-    /// block in the first-level cache): the differences `z_i − x` coordinate by coordinate with
-    /// the squared distances summed alongside, the factors `k(x, z_i)/σ²` a group of
-    /// [`EXPONENTIAL_GROUP`] at a time, then each column times them.
+    /// block in the first-level cache): the squared distances summed four coordinates a pass,
+    /// the factors `k(x, z_i)/σ²` a group of [`EXPONENTIAL_GROUP`] at a time, then each
+    /// coordinate's differences `z_i − x` formed again and times them (one store per entry).
     fn subsample_gradients(
         &self,
         x: &DVector<f64>,
@@ -183,18 +183,24 @@ mod tests {
 
     #[test]
     fn subsample_gradients_are_the_pointwise_gradients() {
-        let kernel = GaussianKernel::new(0.8);
-        let point = |i: usize| DVector::from_fn(3, |j, _| ((i * 7 + j * 3) % 11) as f64 * 0.3 - 1.5);
-        let subsample: Vec<_> = (0..21).map(point).collect();
-        let x = DVector::from_vec(vec![0.1, -0.4, 0.7]);
-        let layout = kernel.subsample_layout(&subsample);
-        let mut columns = vec![f64::NAN; 3 * subsample.len()];
-        kernel.subsample_gradients(&x, &subsample, &layout, &mut columns);
-        for (i, z) in subsample.iter().enumerate() {
-            let mut gradient = [0.0; 3];
-            kernel.gradient(&x, z, &mut gradient);
-            for (j, g) in gradient.iter().enumerate() {
-                assert_eq!(columns[j * subsample.len() + i], *g, "point {i}, coordinate {j}");
+        // 3 coordinates (no whole pass of four) and 21 points (one group and a rest); 6
+        // coordinates (a pass of four and two single ones) and 300 points (two blocks, the
+        // second with a rest after its groups).
+        for (dimension, count) in [(3, 21), (6, 300)] {
+            let kernel = GaussianKernel::new(0.8);
+            let point =
+                |i: usize| DVector::from_fn(dimension, |j, _| ((i * 7 + j * 3) % 11) as f64 * 0.3 - 1.5);
+            let subsample: Vec<_> = (0..count).map(point).collect();
+            let x = DVector::from_fn(dimension, |j, _| 0.1 - 0.25 * j as f64);
+            let layout = kernel.subsample_layout(&subsample);
+            let mut columns = vec![f64::NAN; dimension * count];
+            kernel.subsample_gradients(&x, &subsample, &layout, &mut columns);
+            for (i, z) in subsample.iter().enumerate() {
+                let mut gradient = vec![0.0; dimension];
+                kernel.gradient(&x, z, &mut gradient);
+                for (j, g) in gradient.iter().enumerate() {
+                    assert_eq!(columns[j * count + i], *g, "point {i}, coordinate {j}");
+                }
             }
         }
     }
