@@ -39,7 +39,7 @@ fn learner_iteration(c: &mut Criterion) {
             bias: Bias::Weak,
             ..SketchOptions::default()
         },
-        ..LearnerOptions::default()
+        ..LearnerOptions::paper()
     };
     let mut learner = Learner::new(evaluator, &poses, &options, None).expect("the learner builds");
     learner.run(1, |_| ControlFlow::Continue(())).expect("burn-in");

@@ -36,7 +36,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut options = if mode == "rw" {
         LearnerOptions::random_walk()
     } else {
-        LearnerOptions::default()
+        LearnerOptions::paper()
     };
     options.translation_weight = c;
     options.sketch.bias = match mode {

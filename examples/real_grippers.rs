@@ -72,7 +72,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let poses: Vec<_> = outcome.demonstrations.iter().map(|d| d.pose).collect();
             let mut options = LearnerOptions {
                 translation_weight: 0.05,
-                ..LearnerOptions::default()
+                ..LearnerOptions::paper()
             };
             options.sketch.bias = Bias::Weak;
             let mut learner = Learner::new(evaluator.clone(), &poses, &options, None)?;

@@ -178,6 +178,12 @@
 #define GMC_LEARNER_PHASE_SAMPLING 2
 
 /**
+ * `gmc_found_grasp.phase`: a proposal of the exploration beside the chains (graspmc's
+ * default learner in Rust; the C options make the paper's learner, which does not explore).
+ */
+#define GMC_LEARNER_PHASE_EXPLORATION 3
+
+/**
  * `gmc_sampler_options.algorithm`: random-walk Metropolis–Hastings, `N(x, σ² I)` steps with
  * `σ = proposal_scale`.
  */
@@ -967,6 +973,11 @@ typedef struct gmc_gws_result {
  * How `gmc_learner_new` sets up the learner; fill it with `gmc_learner_options_default`
  * (the paper's parameters). Metres and radians.
  *
+ * These options make the paper's learner (one chain, Kameleon or the random walk, with
+ * darting), as `gmc_learner_options_default` does: graspmc's default learner of the Rust API
+ * (a chain at each valid demonstration and an exploration beside them, docs/design.md, "The
+ * learner") is not reachable from C.
+ *
  * A Kameleon learner first draws a rough sketch: random-walk Metropolis–Hastings chains from
  * the demonstrations (steps `walk_position_step`, `walk_rotation_step`) whose proposals make
  * the points its subsample is drawn from, at the `bias` level. The chain starts at the
@@ -1187,7 +1198,8 @@ typedef struct gmc_found_grasp {
   uint64_t evaluation;
   /**
    * Where it was evaluated: `GMC_LEARNER_PHASE_SKETCH`, `GMC_LEARNER_PHASE_BURN_IN` or
-   * `GMC_LEARNER_PHASE_SAMPLING`.
+   * `GMC_LEARNER_PHASE_SAMPLING` (`GMC_LEARNER_PHASE_EXPLORATION` is never given for a
+   * learner the C options make).
    */
   uint32_t phase;
 } gmc_found_grasp;

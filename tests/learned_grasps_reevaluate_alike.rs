@@ -68,7 +68,7 @@ fn learned_grasps_reevaluate_to_exactly_what_the_learner_saw() {
             seed: 5,
             ..SketchOptions::default()
         },
-        ..LearnerOptions::default()
+        ..LearnerOptions::paper()
     };
     let mut learner = Learner::new(recording.clone(), &poses, &options, None).unwrap();
     learner.run(300, |_| ControlFlow::Continue(())).unwrap();

@@ -71,7 +71,7 @@ fn options(seed: u64) -> LearnerOptions {
             strong_valid: 100,
             ..SketchOptions::default()
         },
-        ..LearnerOptions::default()
+        ..LearnerOptions::paper()
     }
 }
 
@@ -634,7 +634,7 @@ fn learns_valid_grasps_of_the_bundled_pitcher_with_the_built_in_evaluator() {
             bias: Bias::Weak,
             ..SketchOptions::default()
         },
-        ..LearnerOptions::default()
+        ..LearnerOptions::paper()
     };
     let mut learner = Learner::new(evaluator.clone(), &poses, &options, None).unwrap();
     learner.run(1000, |_| ControlFlow::Continue(())).unwrap();

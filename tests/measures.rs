@@ -325,7 +325,7 @@ fn a_study_on_a_grasp_set_known_exactly_measures_what_it_should() {
                 ..SketchOptions::default()
             },
             dart_radius: 2.5,
-            ..LearnerOptions::default()
+            ..LearnerOptions::paper()
         };
         let mut learner = Learner::new(evaluator.clone(), &demonstrations, &options, None).unwrap();
         learner

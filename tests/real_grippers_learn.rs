@@ -70,7 +70,7 @@ fn demonstrate_and_learn(
                 size: 100,
                 ..SketchOptions::default()
             },
-            ..LearnerOptions::default()
+            ..LearnerOptions::paper()
         };
         let mut learner = Learner::new(evaluator.clone(), &poses, &options, None)
             .map_err(|error| format!("{name} × {object_name}: the learner: {error}"))?;

@@ -129,6 +129,7 @@ pub fn run(args: &LearnArgs) -> CliResult<()> {
     let mut learner = learner.map_err(|e| learner_error(e, &object.label))?;
     let bar = crate::progress::bar((args.burn_in + args.iterations) as u64, "learning");
     let ran = learner.run(args.iterations, |progress| {
+        bar.set_length(progress.burn_in + progress.samples_planned);
         bar.set_position(progress.burn_in_done + progress.samples_done);
         bar.set_message(format!("{} grasps", progress.distinct_grasps));
         ControlFlow::Continue(())
@@ -194,6 +195,7 @@ pub fn phase_name(phase: SearchPhase) -> &'static str {
         SearchPhase::Sketch => "sketch",
         SearchPhase::BurnIn => "burn_in",
         SearchPhase::Sampling => "sampling",
+        SearchPhase::Exploration => "exploration",
     }
 }
 
@@ -274,6 +276,7 @@ fn print_summary(object: &str, args: &LearnArgs, stats: &LearnerStats, found: &P
     let method = match args.method {
         MethodArg::Kameleon => format!("Kameleon, {} bias", args.bias.bias().name()),
         MethodArg::RandomWalk => "random walk".to_owned(),
+        MethodArg::Default => "graspmc's default learner".to_owned(),
     };
     println!(
         "{object} ({method}, c = {}): {} distinct valid grasps in {} iterations (spread {:.2} cm²)",

@@ -20,6 +20,8 @@ use crate::error::{CliError, CliResult};
 pub enum MethodArg {
     /// MCMC Kameleon with darting between the demonstrations (the paper's method)
     Kameleon,
+    /// graspmc's default learner: a random-walk chain at each valid demonstration, no sketch
+    Default,
     /// Random-walk Metropolis–Hastings without darting (the baseline)
     RandomWalk,
 }
@@ -29,6 +31,7 @@ impl MethodArg {
     pub fn name(self) -> &'static str {
         match self {
             MethodArg::Kameleon => "kameleon",
+            MethodArg::Default => "default",
             MethodArg::RandomWalk => "random_walk",
         }
     }
@@ -56,8 +59,9 @@ impl BiasArg {
     }
 }
 
-/// The learner options of `method` (the paper's defaults otherwise): for Kameleon the sketch
-/// of `bias` drawn with `sketch_seed`; `c`, the burn-in and the chain's seed.
+/// The learner options of `method` (the paper's values otherwise, graspmc's default learner's
+/// for [`MethodArg::Default`]): for Kameleon the sketch of `bias` drawn with `sketch_seed`;
+/// `c`, the burn-in and the chains' seed.
 pub fn learner_options(
     method: MethodArg,
     bias: Bias,
@@ -67,7 +71,8 @@ pub fn learner_options(
     sketch_seed: u64,
 ) -> LearnerOptions {
     let mut options = match method {
-        MethodArg::Kameleon => LearnerOptions::default(),
+        MethodArg::Kameleon => LearnerOptions::paper(),
+        MethodArg::Default => LearnerOptions::default(),
         MethodArg::RandomWalk => LearnerOptions::random_walk(),
     };
     options.sketch.bias = bias;

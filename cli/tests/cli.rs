@@ -858,7 +858,7 @@ fn experiment_budget_holds_every_method_to_the_budget() {
     let first = study();
     assert!(first.contains("reference") && first.contains("made"), "{first}");
     let (header, runs) = read_csv(&out.join("budget-runs.csv"));
-    assert_eq!(runs.len(), 3 * 2, "three methods, two seeds");
+    assert_eq!(runs.len(), 4 * 2, "four methods, two seeds");
     for run in &runs {
         assert_eq!(run[column(&header, "evaluations")], "1500", "{run:?}");
         let coverage: f64 = run[column(&header, "coverage")].parse().unwrap();

@@ -36,7 +36,7 @@ fn learner_options(options: Option<&Bound<'_, PyDict>>) -> PyResult<LearnerOptio
     let mut keywords = Keywords::new("learner", options)?;
     let algorithm = keywords.take::<String>("algorithm")?;
     let mut settings = match algorithm.as_deref() {
-        None | Some("kameleon") => LearnerOptions::default(),
+        None | Some("kameleon") => LearnerOptions::paper(),
         Some("random_walk") => LearnerOptions::random_walk(),
         Some(other) => {
             return Err(PyValueError::new_err(format!(
@@ -110,6 +110,7 @@ fn phase_name(phase: SearchPhase) -> &'static str {
         SearchPhase::Sketch => "sketch",
         SearchPhase::BurnIn => "burn_in",
         SearchPhase::Sampling => "sampling",
+        SearchPhase::Exploration => "exploration",
     }
 }
 

@@ -17,8 +17,9 @@ use super::sampler::{GMC_ALGORITHM_KAMELEON, GMC_ALGORITHM_RANDOM_WALK, unknown_
 use super::shared::SharedHandle;
 use super::sized_output::SizedOutput;
 use crate::learner::{
-    Bias, FoundGrasp, Learner, LearnerAlgorithm, LearnerError, LearnerOptions, LearnerStats, Progress,
-    RegionCovariances, RunEnd, SearchPhase, SketchOptions, SketchProgress, WalkSteps, no_valid_demonstration,
+    Bias, ChainStarts, ExplorationOptions, FoundGrasp, Learner, LearnerAlgorithm, LearnerError,
+    LearnerOptions, LearnerStats, Progress, RegionCovariances, RunEnd, SearchPhase, SketchOptions,
+    SketchProgress, WalkSteps, no_valid_demonstration,
 };
 use crate::pose::Pose;
 use crate::sampler::SamplerError;
@@ -32,6 +33,11 @@ pub const GMC_BIAS_STRONG: u32 = 2;
 
 /// How `gmc_learner_new` sets up the learner; fill it with `gmc_learner_options_default`
 /// (the paper's parameters). Metres and radians.
+///
+/// These options make the paper's learner (one chain, Kameleon or the random walk, with
+/// darting), as `gmc_learner_options_default` does: graspmc's default learner of the Rust API
+/// (a chain at each valid demonstration and an exploration beside them, docs/design.md, "The
+/// learner") is not reachable from C.
 ///
 /// A Kameleon learner first draws a rough sketch: random-walk Metropolis–Hastings chains from
 /// the demonstrations (steps `walk_position_step`, `walk_rotation_step`) whose proposals make
@@ -138,6 +144,9 @@ pub const GMC_LEARNER_PHASE_SKETCH: u32 = 0;
 pub const GMC_LEARNER_PHASE_BURN_IN: u32 = 1;
 /// `gmc_learner_progress.phase`: a post-burn-in iteration.
 pub const GMC_LEARNER_PHASE_SAMPLING: u32 = 2;
+/// `gmc_found_grasp.phase`: a proposal of the exploration beside the chains (graspmc's
+/// default learner in Rust; the C options make the paper's learner, which does not explore).
+pub const GMC_LEARNER_PHASE_EXPLORATION: u32 = 3;
 
 /// The progress callback of `gmc_learner_run` (after every iteration) and of
 /// `gmc_learner_new_with_progress` (after every proposal of the rough sketch): called with
@@ -174,7 +183,8 @@ pub struct gmc_found_grasp {
     /// included (from 1; the sketch's walk first, the demonstrations' not counted).
     pub evaluation: u64,
     /// Where it was evaluated: `GMC_LEARNER_PHASE_SKETCH`, `GMC_LEARNER_PHASE_BURN_IN` or
-    /// `GMC_LEARNER_PHASE_SAMPLING`.
+    /// `GMC_LEARNER_PHASE_SAMPLING` (`GMC_LEARNER_PHASE_EXPLORATION` is never given for a
+    /// learner the C options make).
     pub phase: u32,
 }
 
@@ -274,7 +284,7 @@ const STATISTICS_MINIMUM_SIZE: usize = first_layout_size!(gmc_learner_statistics
 
 impl Default for gmc_learner_options {
     fn default() -> Self {
-        let options = LearnerOptions::default();
+        let options = LearnerOptions::paper();
         Self {
             struct_size: size_of::<Self>() as u32,
             algorithm: GMC_ALGORITHM_KAMELEON,
@@ -556,6 +566,7 @@ fn c_found_grasp(grasp: &FoundGrasp) -> gmc_found_grasp {
             SearchPhase::Sketch => GMC_LEARNER_PHASE_SKETCH,
             SearchPhase::BurnIn => GMC_LEARNER_PHASE_BURN_IN,
             SearchPhase::Sampling => GMC_LEARNER_PHASE_SAMPLING,
+            SearchPhase::Exploration => GMC_LEARNER_PHASE_EXPLORATION,
         },
     }
 }
@@ -826,6 +837,9 @@ unsafe fn learner_options(raw: &gmc_learner_options, count: usize) -> Result<Lea
         dart_probability: raw.dart_probability,
         dart_radius: raw.dart_radius,
         region_covariances,
+        // The C options describe the paper's learner: one chain, no exploration.
+        chains: ChainStarts::Best,
+        exploration: ExplorationOptions::default(),
         seed: raw.seed,
     })
 }
@@ -855,7 +869,7 @@ fn learner_error(error: LearnerError) -> FfiError {
             status: gmc_status::Cancelled,
             message,
         },
-        LearnerError::Evaluate { error, .. } => FfiError {
+        LearnerError::Evaluate { error, .. } | LearnerError::Exploration { error, .. } => FfiError {
             message,
             ..evaluate_error(error)
         },

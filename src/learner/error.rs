@@ -37,6 +37,14 @@ pub enum LearnerError {
         /// The evaluator's error.
         error: EvaluateError,
     },
+    /// The evaluator failed on a proposal of the exploration beside the chains; the learner
+    /// keeps its chains and grasps so far and can be run on.
+    Exploration {
+        /// The failing proposal, counted from 1 over the learner's life.
+        proposal: u64,
+        /// The evaluator's error.
+        error: EvaluateError,
+    },
     /// The sampler failed for another reason (a numerical failure); the learner can be run on.
     Sampler(SamplerError<FailedEvaluation>),
 }
@@ -62,6 +70,9 @@ impl fmt::Display for LearnerError {
                 Some(Phase::BurnIn) => write!(f, "{error}, in burn-in iteration {iteration}"),
                 Some(Phase::Sampling) => write!(f, "{error}, in iteration {iteration} after burn-in"),
             },
+            LearnerError::Exploration { proposal, error } => {
+                write!(f, "{error}, in exploration proposal {proposal}")
+            }
             LearnerError::Sampler(error) => error.fmt(f),
         }
     }

@@ -15,6 +15,8 @@ pub enum SearchPhase {
     BurnIn,
     /// A proposal (local step or dart) after burn-in, accepted or not.
     Sampling,
+    /// A proposal of the default learner's exploration (beside the chains).
+    Exploration,
 }
 
 /// A valid grasp a learner evaluated: a proposal of the sketch's walk, of burn-in or of the

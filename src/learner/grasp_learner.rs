@@ -7,12 +7,15 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use nalgebra::{DMatrix, Vector3};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
+use super::explore::Explorer;
 use super::found::FoundSet;
 use super::grasps::GraspSet;
 use super::sketch::{SketchProgress, check_demonstrations, refuse_all_invalid};
 use super::{
-    FoundGrasp, GraspDensity, LearnedGrasp, LearnerAlgorithm, LearnerError, LearnerOptions,
+    ChainStarts, FoundGrasp, GraspDensity, LearnedGrasp, LearnerAlgorithm, LearnerError, LearnerOptions,
     RegionCovariances, RoughSketch, SearchPhase, WalkSteps, position_hull_area,
 };
 use crate::evaluate::{EvaluationCounts, EvaluationTally, GraspEvaluator};
@@ -115,17 +118,27 @@ pub struct LearnerStats {
     pub scale: f64,
 }
 
-/// The grasp learner: one chain on grasp poses (`T_object_gripper`) whose target is the grasp
+/// The grasp learner: chains on grasp poses (`T_object_gripper`) whose target is the grasp
 /// quality ε of an evaluator (`log π = log ε`, invalid grasps outside the support).
 ///
-/// Built from the evaluator, the demonstrated grasps and [`LearnerOptions`] (the paper's by
-/// default). The chain starts at the demonstration of highest quality; the dart regions are
+/// Built from the evaluator, the demonstrated grasps and [`LearnerOptions`] (graspmc's
+/// default learner by default, [`LearnerOptions::paper`] the paper's). The first chain starts
+/// at the demonstration of highest quality, and with [`ChainStarts::EachValidDemonstration`]
+/// one more at each other valid demonstration; the chains are advanced in turn, one iteration
+/// each, and each has the grasp density as its stationary density. The dart regions are
 /// centred on the demonstrations; a Kameleon chain draws its subsample from the rough sketch
 /// and its own history during burn-in. Runs can be continued: `run(a)` then `run(b)` gives the
-/// same chain as `run(a + b)`, and the same seed, options, evaluator and demonstrations give
-/// the same chain.
+/// same chains as `run(a + b)`, and the same seed, options, evaluator and demonstrations give
+/// the same chains.
 pub struct Learner {
-    sampler: PoseSampler<GraspDensity>,
+    /// The chains, the first at the best demonstration.
+    samplers: Vec<PoseSampler<GraspDensity>>,
+    /// The chain the next iteration advances.
+    turn: usize,
+    /// The exploration beside the chains, when the options ask for one.
+    explorer: Option<Explorer>,
+    /// Exploration proposals made.
+    explored: u64,
     /// The verdicts of the demonstrations' and the chain's evaluations.
     tally: EvaluationTally,
     burn_in: u64,
@@ -137,13 +150,12 @@ pub struct Learner {
     /// Evaluations of the demonstrations made by this learner (one each).
     demonstrations: u64,
     elapsed: Duration,
-    current: ChainSample,
     chain: Vec<ChainSample>,
     grasps: GraspSet,
     found: FoundSet,
 }
 
-/// The chain's state with its exact quality.
+/// A chain's state with its exact quality.
 fn current_sample(sampler: &PoseSampler<GraspDensity>) -> ChainSample {
     let state = sampler.state();
     ChainSample {
@@ -204,7 +216,15 @@ impl Learner {
             }
         });
         let valid_demonstrations = states.iter().filter(|s| s.log_density.is_finite()).count() as u64;
-        let start = states.swap_remove(best);
+        let states_valid: Vec<bool> = states.iter().map(|s| s.log_density.is_finite()).collect();
+        let mut starts = vec![states[best].clone()];
+        if options.chains == ChainStarts::EachValidDemonstration {
+            starts.extend(
+                (0..states.len())
+                    .filter(|&index| index != best && states[index].log_density.is_finite())
+                    .map(|index| states[index].clone()),
+            );
+        }
 
         let (sketch, sketch_drawn) = match (&local, sketch) {
             (LocalAlgorithm::RandomWalk(_), _) => (None, false),
@@ -242,8 +262,34 @@ impl Learner {
             seed: options.seed,
             sketch: sketch.as_ref().map_or_else(Vec::new, |s| s.points().to_vec()),
         };
-        let sampler =
-            Sampler::from_state(PoseSpace, density, start, params).map_err(LearnerError::from_sampler)?;
+        // The first chain's generator is seeded with the seed, the others' with draws from it.
+        let mut seeds = ChaCha8Rng::seed_from_u64(options.seed);
+        let samplers = starts
+            .into_iter()
+            .enumerate()
+            .map(|(index, start)| {
+                let seed = if index == 0 {
+                    options.seed
+                } else {
+                    seeds.random::<u64>()
+                };
+                let params = SamplerParams {
+                    seed,
+                    ..params.clone()
+                };
+                Sampler::from_state(PoseSpace, density.clone(), start, params)
+                    .map_err(LearnerError::from_sampler)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let valid: Vec<Pose> = demonstrations
+            .iter()
+            .zip(&states_valid)
+            .filter(|(_, valid)| **valid)
+            .map(|(pose, _)| *pose)
+            .collect();
+        let explorer = (options.exploration.proposals_per_iteration > 0)
+            .then(|| Explorer::new(options.exploration, seeds.random::<u64>(), &valid))
+            .transpose()?;
         let sketch_elapsed = sketch
             .as_ref()
             .filter(|_| sketch_drawn)
@@ -254,8 +300,10 @@ impl Learner {
             found.record(&grasp.pose, grasp.quality, grasp.evaluation, grasp.phase);
         }
         Ok(Self {
-            current: current_sample(&sampler),
-            sampler,
+            samplers,
+            turn: 0,
+            explorer,
+            explored: 0,
             tally,
             burn_in: options.burn_in as u64,
             valid_demonstrations,
@@ -295,7 +343,7 @@ impl Learner {
     ) -> Result<RunEnd, LearnerError> {
         let mut done = 0u64;
         while done < iterations as u64 {
-            let advanced = self.sampler.advance().map_err(|error| {
+            let advanced = self.samplers[self.turn].advance().map_err(|error| {
                 if let SamplerError::Step { error, .. } = &error {
                     self.tally.record_step_error(error);
                 }
@@ -309,21 +357,25 @@ impl Learner {
                     Iteration::Sample => SearchPhase::Sampling,
                 };
                 let spent = self.evaluations_spent();
-                self.found
+                let new = self
+                    .found
                     .record(&proposal.point, proposal.aux.quality, spent, phase);
+                if let (true, Some(explorer)) = (new, self.explorer.as_mut()) {
+                    explorer.add(proposal.point);
+                }
             }
-            self.current = current_sample(&self.sampler);
+            let sample = current_sample(&self.samplers[self.turn]);
+            self.turn = (self.turn + 1) % self.samplers.len();
+            self.explore()?;
             if iteration == Iteration::Sample {
-                let sample = self.current;
                 self.grasps
                     .visit(&sample.pose, sample.quality, self.chain.len() as u64);
                 self.chain.push(sample);
                 done += 1;
             }
-            let stats = self.sampler.stats();
             let report = Progress {
-                burn_in_done: stats.burn_in.iterations,
-                burn_in: self.burn_in,
+                burn_in_done: self.sampler_stats().burn_in.iterations,
+                burn_in: self.burn_in * self.samplers.len() as u64,
                 samples_done: done,
                 samples_planned: iterations as u64,
                 distinct_grasps: self.grasps.grasps().len() as u64,
@@ -337,7 +389,37 @@ impl Learner {
         Ok(RunEnd::Completed)
     }
 
-    /// The post-burn-in chain so far, one state per iteration.
+    /// The exploration's proposals of one iteration, each evaluated and recorded.
+    fn explore(&mut self) -> Result<(), LearnerError> {
+        let Some(explorer) = self.explorer.as_mut() else {
+            return Ok(());
+        };
+        for _ in 0..explorer.proposals_per_iteration() {
+            let pose = explorer.propose();
+            self.explored += 1;
+            let state = self
+                .tally
+                .record_state(ChainState::at(pose, self.samplers[0].target()))
+                .map_err(|error| match LearnerError::from_step(error, None, 0) {
+                    LearnerError::Evaluate { error, .. } => LearnerError::Exploration {
+                        proposal: self.explored,
+                        error,
+                    },
+                    other => other,
+                })?;
+            let spent = self.sketch_spent + (self.tally.counts.total() - self.demonstrations);
+            if self
+                .found
+                .record(&pose, state.aux.quality, spent, SearchPhase::Exploration)
+            {
+                explorer.add(pose);
+            }
+        }
+        Ok(())
+    }
+
+    /// The post-burn-in states so far, one per iteration: with several chains, theirs in
+    /// turn (chain `i`'s `k`-th state at `k · chains + i` once every chain is burnt in).
     pub fn chain(&self) -> &[ChainSample] {
         &self.chain
     }
@@ -367,18 +449,28 @@ impl Learner {
         self.sketch.as_ref()
     }
 
-    /// The chain's sampler (its Kameleon proposal and dart regions).
-    pub fn sampler(&self) -> &PoseSampler<GraspDensity> {
-        &self.sampler
+    /// The chains' samplers (their Kameleon proposals and dart regions), the first at the
+    /// best demonstration.
+    pub fn samplers(&self) -> &[PoseSampler<GraspDensity>] {
+        &self.samplers
+    }
+
+    /// What the chains did together.
+    fn sampler_stats(&self) -> SamplerStats {
+        self.samplers
+            .iter()
+            .fold(SamplerStats::default(), |sum, sampler| {
+                sum.combined(sampler.stats())
+            })
     }
 
     /// What the learner did and found so far.
     pub fn stats(&self) -> LearnerStats {
         let positions: Vec<Vector3<f64>> = self.grasps().iter().map(|g| *g.pose.position()).collect();
-        let kameleon = self.sampler.kameleon();
+        let kameleon = self.samplers[0].kameleon();
         let drawn = self.sketch.as_ref().filter(|_| self.sketch_drawn);
         LearnerStats {
-            sampler: *self.sampler.stats(),
+            sampler: self.sampler_stats(),
             evaluations: self.tally.counts,
             elapsed: self.elapsed,
             evaluating_time: self.tally.evaluating,

@@ -4,6 +4,7 @@
 use nalgebra::{DMatrix, Matrix3};
 
 use super::LearnerError;
+use super::explore::{DEFAULT_EXPLORATION, ExplorationOptions};
 use crate::kernel::DualQuaternionKernel;
 use crate::pose::TranslationWeight;
 use crate::sampler::{
@@ -81,7 +82,7 @@ impl WalkSteps {
         })
     }
 
-    fn check(&self) -> Result<(), LearnerError> {
+    pub(crate) fn check(&self) -> Result<(), LearnerError> {
         positive("walk_position_step", self.position)?;
         positive("walk_rotation_step", self.rotation)
     }
@@ -164,8 +165,21 @@ pub enum RegionCovariances {
     Given(Vec<DMatrix<f64>>),
 }
 
+/// Where the learner's chains start.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ChainStarts {
+    /// One chain, at the demonstration of highest quality (the paper's).
+    #[default]
+    Best,
+    /// One chain at each valid demonstration (the best first, then in the demonstrations'
+    /// order), advanced in turn, one iteration each; every chain has its own burn-in and
+    /// generator and the grasp density as its stationary density.
+    EachValidDemonstration,
+}
+
 /// Everything a [`Learner`](super::Learner) is built from besides the evaluator and the
-/// demonstrations. [`LearnerOptions::default`] gives the paper's parameters.
+/// demonstrations. [`LearnerOptions::default`] gives graspmc's default learner,
+/// [`LearnerOptions::paper`] the paper's (docs/design.md, "The learner").
 #[derive(Clone, Debug, PartialEq)]
 pub struct LearnerOptions {
     /// The local move.
@@ -199,15 +213,49 @@ pub struct LearnerOptions {
     pub dart_radius: f64,
     /// The dart regions' covariances.
     pub region_covariances: RegionCovariances,
-    /// Seed of the chain's generator.
+    /// Where the chains start: how many chains there are.
+    pub chains: ChainStarts,
+    /// The frontier search beside the chains (none in the paper's learner).
+    pub exploration: ExplorationOptions,
+    /// Seed of the chains' generators (the first chain's, from which the others' are drawn).
     pub seed: u64,
 }
 
 impl Default for LearnerOptions {
-    /// Kameleon with darting, the paper's parameters: burn-in 100, `n = 100`,
-    /// `ν = 2.38/√6` learnt, `P_check = 0.5`, ω = 0.7, `c = 0.05` with `u = 1 cm`, the median
-    /// heuristic; `γ_p = 1 mm`, `γ_r = 0.01 rad`; an impartial sketch; seed 0.
+    /// graspmc's default learner (docs/design.md, "The learner"): one random-walk chain at
+    /// each valid demonstration with [`DEFAULT_WALK_STEPS`], burn-in
+    /// [`DEFAULT_CHAIN_BURN_IN`] per chain, no sketch, no darts, and the exploration
+    /// [`DEFAULT_EXPLORATION`] beside the chains; the Kameleon values (unused) as
+    /// [`LearnerOptions::paper`]; seed 0.
     fn default() -> Self {
+        Self {
+            algorithm: LearnerAlgorithm::RandomWalk,
+            walk: DEFAULT_WALK_STEPS,
+            dart_probability: 0.0,
+            chains: ChainStarts::EachValidDemonstration,
+            exploration: DEFAULT_EXPLORATION,
+            burn_in: DEFAULT_CHAIN_BURN_IN,
+            ..Self::paper()
+        }
+    }
+}
+
+/// The burn-in of each of the default learner's chains: a random walk adapts nothing, so
+/// burn-in only drops the states nearest the start.
+pub const DEFAULT_CHAIN_BURN_IN: usize = 20;
+
+/// The default learner's random-walk steps: 5 mm and 0.1 rad.
+pub const DEFAULT_WALK_STEPS: WalkSteps = WalkSteps {
+    position: 0.005,
+    rotation: 0.1,
+};
+
+impl LearnerOptions {
+    /// Kameleon with darting, the paper's parameters: one chain at the best demonstration,
+    /// burn-in 100, `n = 100`, `ν = 2.38/√6` learnt, `P_check = 0.5`, ω = 0.7, `c = 0.05` with
+    /// `u = 1 cm`, the median heuristic; `γ_p = 1 mm`, `γ_r = 0.01 rad`; an impartial sketch;
+    /// seed 0.
+    pub fn paper() -> Self {
         Self {
             algorithm: LearnerAlgorithm::Kameleon,
             sketch: SketchOptions::default(),
@@ -224,19 +272,19 @@ impl Default for LearnerOptions {
             dart_probability: DEFAULT_DART_PROBABILITY,
             dart_radius: DEFAULT_DART_RADIUS,
             region_covariances: RegionCovariances::FromSketch,
+            chains: ChainStarts::Best,
+            exploration: ExplorationOptions::default(),
             seed: 0,
         }
     }
-}
 
-impl LearnerOptions {
     /// The random-walk baseline: [`LearnerAlgorithm::RandomWalk`] without darting, the other
-    /// values as [`LearnerOptions::default`].
+    /// values as [`LearnerOptions::paper`] (one chain, at the best demonstration).
     pub fn random_walk() -> Self {
         Self {
             algorithm: LearnerAlgorithm::RandomWalk,
             dart_probability: 0.0,
-            ..Self::default()
+            ..Self::paper()
         }
     }
 
@@ -245,6 +293,7 @@ impl LearnerOptions {
         self.kernel()?;
         self.walk.check()?;
         self.sketch.check()?;
+        self.exploration.check()?;
         positive("position_noise", self.position_noise)?;
         positive("rotation_noise", self.rotation_noise)?;
         positive("scale", self.scale)?;
@@ -301,14 +350,14 @@ impl LearnerOptions {
     }
 }
 
-fn invalid(parameter: &'static str, reason: impl Into<String>) -> LearnerError {
+pub(crate) fn invalid(parameter: &'static str, reason: impl Into<String>) -> LearnerError {
     LearnerError::InvalidOption(ParamError {
         parameter,
         reason: reason.into(),
     })
 }
 
-fn positive(parameter: &'static str, value: f64) -> Result<(), LearnerError> {
+pub(crate) fn positive(parameter: &'static str, value: f64) -> Result<(), LearnerError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {

@@ -42,6 +42,18 @@ pub struct MoveCounts {
 }
 
 impl MoveCounts {
+    /// The counts of two sets of moves together (of several chains).
+    pub fn combined(&self, other: &Self) -> Self {
+        Self {
+            iterations: self.iterations + other.iterations,
+            local_proposals: self.local_proposals + other.local_proposals,
+            local_accepted: self.local_accepted + other.local_accepted,
+            darts_attempted: self.darts_attempted + other.darts_attempted,
+            darts_accepted: self.darts_accepted + other.darts_accepted,
+            darts_outside_regions: self.darts_outside_regions + other.darts_outside_regions,
+        }
+    }
+
     fn count<P, A>(&mut self, info: &MixtureInfo<P, A>) {
         match info {
             MixtureInfo::Local(info) => {
@@ -70,6 +82,18 @@ pub struct SamplerStats {
     pub target_evaluations: u64,
     /// Time spent in [`Sampler::new`] and [`Sampler::run`].
     pub elapsed: Duration,
+}
+
+impl SamplerStats {
+    /// What two chains did together.
+    pub fn combined(&self, other: &Self) -> Self {
+        Self {
+            burn_in: self.burn_in.combined(&other.burn_in),
+            sampling: self.sampling.combined(&other.sampling),
+            target_evaluations: self.target_evaluations + other.target_evaluations,
+            elapsed: self.elapsed + other.elapsed,
+        }
+    }
 }
 
 /// The outcome of one [`Sampler::advance`] with target `T`: which kind of iteration it was and

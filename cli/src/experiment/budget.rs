@@ -2,8 +2,8 @@
 //! counted (docs/design.md, "The measures"), measured against a reference grasp set per object.
 //!
 //! Methods: random grasps near the surface (the floor), the random walk from the
-//! demonstrations, and Kameleon with darting at the paper's parameters (today also graspmc's
-//! default learner). Each runs `--seeds` times per object, every seed derived from `--seed`
+//! demonstrations, Kameleon with darting at the paper's parameters, and graspmc's default
+//! learner. Each runs `--seeds` times per object, every seed derived from `--seed`
 //! and the run's place in the study.
 
 use std::fmt::Write as _;
@@ -12,11 +12,12 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use graspmc::evaluate::{DemonstrationOptions, GraspEvaluator};
-use graspmc::learner::{Bias, FoundGrasp, Learner, position_hull_area};
+use graspmc::learner::{Bias, FoundGrasp, Learner, LearnerOptions, position_hull_area};
 use graspmc::measure::{
     CoverageIndex, CoverageTolerance, GraspSymmetry, ReferenceOptions, random_near_surface,
 };
 use graspmc::pose::Pose;
+use graspmc::sampler::DEFAULT_BURN_IN;
 use nalgebra::Vector3;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -43,16 +44,24 @@ enum Method {
     /// Kameleon with darting, the paper's parameters (impartial sketch of 1,000, burn-in 100,
     /// c = 0.05, ω = 0.7, P_check = 0.5).
     Kameleon,
+    /// graspmc's default learner (`LearnerOptions::default`).
+    Default,
 }
 
 impl Method {
-    const ALL: [Method; 3] = [Method::Random, Method::RandomWalk, Method::Kameleon];
+    const ALL: [Method; 4] = [
+        Method::Random,
+        Method::RandomWalk,
+        Method::Kameleon,
+        Method::Default,
+    ];
 
     fn name(self) -> &'static str {
         match self {
             Method::Random => "random_near_surface",
             Method::RandomWalk => "random_walk",
             Method::Kameleon => "kameleon_paper",
+            Method::Default => "default",
         }
     }
 
@@ -61,6 +70,7 @@ impl Method {
             Method::Random => RGBColor(120, 120, 120),
             Method::RandomWalk => RGBColor(255, 127, 14),
             Method::Kameleon => RGBColor(31, 119, 180),
+            Method::Default => RGBColor(44, 160, 44),
         }
     }
 }
@@ -223,13 +233,25 @@ fn measure_run(
             run.evaluations = budget;
             found
         }
-        Method::RandomWalk | Method::Kameleon => {
-            let kind = if method == Method::Kameleon {
-                MethodArg::Kameleon
-            } else {
-                MethodArg::RandomWalk
+        Method::RandomWalk | Method::Kameleon | Method::Default => {
+            let kind = match method {
+                Method::Kameleon => MethodArg::Kameleon,
+                Method::Default => MethodArg::Default,
+                Method::RandomWalk | Method::Random => MethodArg::RandomWalk,
             };
-            let options = learner_options(kind, Bias::Impartial, 0.05, 100, seed, derive_seed(seed, &[1]));
+            // The paper's burn-in for the paper's methods, the default learner's own for it.
+            let burn_in = match method {
+                Method::Default => LearnerOptions::default().burn_in,
+                _ => DEFAULT_BURN_IN,
+            };
+            let options = learner_options(
+                kind,
+                Bias::Impartial,
+                0.05,
+                burn_in,
+                seed,
+                derive_seed(seed, &[1]),
+            );
             let mut learner = Learner::new(
                 Arc::clone(&studied.evaluator) as Arc<dyn GraspEvaluator>,
                 &studied.demonstrations,
