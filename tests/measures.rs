@@ -283,13 +283,10 @@ fn handle_quality(grasp: &Pose) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The small study of CI: learners on the closed-form quality, measured against a reference
-/// drawn from the known grasp set itself.
-#[test]
-fn a_study_on_a_grasp_set_known_exactly_measures_what_it_should() {
+/// The reference of the closed-form quality: poses drawn uniformly in the known set, by
+/// rejection, alternately at the two handles.
+fn handle_reference() -> Vec<Pose> {
     let mut rng = ChaCha8Rng::seed_from_u64(3);
-    // The reference: poses drawn uniformly in the known set, by rejection, alternately at the
-    // two handles.
     let mut reference = Vec::new();
     while reference.len() < 2000 {
         let handle = handles()[reference.len() % 2];
@@ -298,6 +295,83 @@ fn a_study_on_a_grasp_set_known_exactly_measures_what_it_should() {
             reference.push(pose);
         }
     }
+    reference
+}
+
+fn handle_evaluator() -> Arc<dyn GraspEvaluator> {
+    Arc::new(QualityCallbackEvaluator::new(|grasp: &Pose| {
+        Ok(handle_quality(grasp))
+    }))
+}
+
+/// `options` run on the closed-form quality from the handles until `budget` evaluations.
+fn run_to_budget(options: &LearnerOptions, budget: u64) -> Learner {
+    let mut learner = Learner::new(handle_evaluator(), &handles(), options, None).unwrap();
+    learner
+        .run(usize::MAX, |progress| {
+            if progress.evaluations_spent >= budget {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        })
+        .unwrap();
+    learner
+}
+
+/// The budget study of CI on the closed-form quality: graspmc's default learner covers more
+/// of the known set and finds more grasps than the random walk, on average over 6 seeds.
+#[test]
+fn on_a_grasp_set_known_exactly_the_default_learner_beats_the_random_walk() {
+    let index = CoverageIndex::new(
+        &handle_reference(),
+        GraspSymmetry::none(),
+        CoverageTolerance::default(),
+    )
+    .unwrap();
+    let budget = 1000;
+    let mut totals = [(0.0, 0.0); 2];
+    for seed in 0..6 {
+        for (slot, options) in [LearnerOptions::random_walk(), LearnerOptions::default()]
+            .into_iter()
+            .enumerate()
+        {
+            let learner = run_to_budget(&LearnerOptions { seed, ..options }, budget);
+            let found: Vec<_> = learner
+                .found()
+                .iter()
+                .filter(|g| g.evaluation <= budget)
+                .collect();
+            let coverage = index
+                .coverage(found.iter().map(|g| (g.pose, g.evaluation)))
+                .fraction();
+            totals[slot].0 += coverage / 6.0;
+            totals[slot].1 += found.len() as f64 / 6.0;
+        }
+    }
+    let [(walk_coverage, walk_found), (default_coverage, default_found)] = totals;
+    eprintln!(
+        "random walk: coverage {walk_coverage:.3}, {walk_found:.0} found; default: coverage \
+         {default_coverage:.3}, {default_found:.0} found"
+    );
+    // The random walk starts at one handle and stays there (the handles are 10 cm apart): at
+    // most half the set. The default learner has a chain and the exploration at both.
+    assert!(walk_coverage <= 0.5 + 1e-9, "{walk_coverage}");
+    assert!(
+        default_coverage > 1.5 * walk_coverage,
+        "{default_coverage} against {walk_coverage}"
+    );
+    assert!(
+        default_found > 1.5 * walk_found,
+        "{default_found} against {walk_found}"
+    );
+}
+
+/// The small study of CI: learners on the closed-form quality, measured against a reference
+/// drawn from the known grasp set itself.
+#[test]
+fn a_study_on_a_grasp_set_known_exactly_measures_what_it_should() {
+    let reference = handle_reference();
     let index = CoverageIndex::new(&reference, GraspSymmetry::none(), CoverageTolerance::default()).unwrap();
     // Known answers: the set covers itself; one handle's half covers that half (the handles
     // are 10 cm apart); grasps 5 cm off cover nothing.
@@ -313,10 +387,6 @@ fn a_study_on_a_grasp_set_known_exactly_measures_what_it_should() {
     });
     assert_eq!(index.coverage(away).fraction(), 0.0);
 
-    let evaluator: Arc<dyn GraspEvaluator> = Arc::new(QualityCallbackEvaluator::new(|grasp: &Pose| {
-        Ok(handle_quality(grasp))
-    }));
-    let demonstrations = handles().to_vec();
     for algorithm in [LearnerAlgorithm::RandomWalk, LearnerAlgorithm::Kameleon] {
         let options = LearnerOptions {
             algorithm,
@@ -327,16 +397,7 @@ fn a_study_on_a_grasp_set_known_exactly_measures_what_it_should() {
             dart_radius: 2.5,
             ..LearnerOptions::paper()
         };
-        let mut learner = Learner::new(evaluator.clone(), &demonstrations, &options, None).unwrap();
-        learner
-            .run(usize::MAX, |progress| {
-                if progress.evaluations_spent >= 1500 {
-                    ControlFlow::Break(())
-                } else {
-                    ControlFlow::Continue(())
-                }
-            })
-            .unwrap();
+        let learner = run_to_budget(&options, 1500);
         assert_eq!(
             learner.evaluations_spent(),
             1500,

@@ -1,6 +1,8 @@
 //! The exploration of graspmc's default learner (docs/design.md, "The learner"): a search that
 //! grows the set of valid grasps from its frontier, beside the chains and without touching them.
 
+use std::collections::HashMap;
+
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -52,7 +54,8 @@ impl ExplorationOptions {
         if self.proposals_per_iteration == 0 {
             return Ok(());
         }
-        self.steps.check()?;
+        super::options::positive("exploration_position_step", self.steps.position)?;
+        super::options::positive("exploration_rotation_step", self.steps.rotation)?;
         super::options::positive("exploration_neighbour_distance", self.neighbour_distance)?;
         super::options::positive("exploration_neighbour_angle", self.neighbour_angle)?;
         if self.tournament == 0 {
@@ -85,6 +88,8 @@ pub(crate) struct Explorer {
     walk: PoseRandomWalk,
     rng: ChaCha8Rng,
     nodes: Vec<Node>,
+    /// The nodes by cube of side `neighbour_distance` their position lies in.
+    cells: HashMap<[i64; 3], Vec<usize>>,
 }
 
 impl Explorer {
@@ -95,6 +100,7 @@ impl Explorer {
             walk: options.steps.walk()?,
             rng: ChaCha8Rng::seed_from_u64(seed),
             nodes: Vec::new(),
+            cells: HashMap::new(),
         };
         for pose in valid {
             explorer.add(*pose);
@@ -124,20 +130,43 @@ impl Explorer {
 
     /// Adds a newly found valid grasp (from the exploration or a chain).
     pub(crate) fn add(&mut self, pose: Pose) {
+        let cell = self.cell(&pose);
         let mut neighbours = 0;
-        for node in &mut self.nodes {
-            if (node.pose.position() - pose.position()).norm() <= self.options.neighbour_distance
-                && node.pose.rotation_angle_to(&pose) <= self.options.neighbour_angle
-            {
-                node.neighbours += 1;
-                neighbours += 1;
+        // Neighbours lie in the cell or the 26 around it.
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    let Some(members) = self.cells.get(&[cell[0] + dx, cell[1] + dy, cell[2] + dz]) else {
+                        continue;
+                    };
+                    for &index in members {
+                        let node = &mut self.nodes[index];
+                        if (node.pose.position() - pose.position()).norm() <= self.options.neighbour_distance
+                            && node.pose.rotation_angle_to(&pose) <= self.options.neighbour_angle
+                        {
+                            node.neighbours += 1;
+                            neighbours += 1;
+                        }
+                    }
+                }
             }
         }
+        self.cells.entry(cell).or_default().push(self.nodes.len());
         self.nodes.push(Node {
             pose,
             neighbours,
             children: 0,
         });
+    }
+
+    fn cell(&self, pose: &Pose) -> [i64; 3] {
+        let side = self.options.neighbour_distance;
+        let at = |x: f64| (x / side).floor() as i64;
+        [
+            at(pose.position().x),
+            at(pose.position().y),
+            at(pose.position().z),
+        ]
     }
 
     fn crowding(&self, index: usize) -> u32 {
