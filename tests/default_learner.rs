@@ -4,8 +4,9 @@
 
 use std::ops::ControlFlow;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
 
-use graspmc::evaluate::{GraspEvaluator, QualityCallbackEvaluator};
+use graspmc::evaluate::{EvaluateError, GraspEvaluator, QualityCallbackEvaluator};
 use graspmc::learner::{
     ChainStarts, ExplorationOptions, Learner, LearnerAlgorithm, LearnerError, LearnerOptions, SearchPhase,
 };
@@ -206,6 +207,50 @@ fn the_default_learner_reproduces_and_continues() {
     assert_eq!(whole.chain(), parts.chain());
     assert_eq!(whole.found(), parts.found());
     assert_ne!(whole.chain(), learned(&default_at(6), 300).chain());
+}
+
+/// An evaluator failing in the exploration stops the run with an exploration error; the
+/// chains' states so far stand and the learner runs on.
+#[test]
+fn a_failing_exploration_stops_the_run_and_the_chains_stand() {
+    let calls = Arc::new(AtomicU64::new(0));
+    let evaluator: Arc<dyn GraspEvaluator> = {
+        let calls = calls.clone();
+        Arc::new(QualityCallbackEvaluator::new(move |grasp: &Pose| {
+            // Calls 0–3 are the demonstrations; an iteration is one chain step, then the
+            // exploration's proposals: call 4 + 10 · 30 + 5 is an exploration proposal.
+            if calls.fetch_add(1, Ordering::SeqCst) == 4 + 10 * 30 + 5 {
+                Err(EvaluateError::CallbackFailed(7))
+            } else {
+                Ok(quality(grasp))
+            }
+        }))
+    };
+    let mut learner = Learner::new(evaluator, &demonstrations(), &default_at(2), None).unwrap();
+    let error = learner.run(500, |_| ControlFlow::Continue(())).unwrap_err();
+    assert!(
+        matches!(
+            error,
+            LearnerError::Exploration {
+                proposal: 275,
+                error: EvaluateError::CallbackFailed(7)
+            }
+        ),
+        "{error:?}"
+    );
+    assert!(error.to_string().contains("exploration proposal 275"), "{error}");
+    let stats = learner.stats();
+    assert_eq!(
+        stats.sampler.burn_in.iterations + stats.sampler.sampling.iterations,
+        31
+    );
+    assert_eq!(learner.chain().len() as u64, stats.sampler.sampling.iterations);
+    assert_eq!(stats.evaluations.failed, 1);
+    learner.run(100, |_| ControlFlow::Continue(())).unwrap();
+    assert_eq!(
+        learner.chain().len() as u64,
+        learner.stats().sampler.sampling.iterations
+    );
 }
 
 #[test]

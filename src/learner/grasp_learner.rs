@@ -1,6 +1,6 @@
-//! The grasp learner: a chain on grasp poses whose target is the grasp quality, started at a
-//! demonstration, with Kameleon (or random-walk) local moves and darts between regions around
-//! the demonstrations.
+//! The grasp learner: chains on grasp poses whose target is the grasp quality, started at the
+//! demonstrations, with Kameleon (or random-walk) local moves and darts between regions around
+//! the demonstrations, and the default learner's exploration beside them.
 
 use std::ops::ControlFlow;
 use std::sync::Arc;
@@ -287,7 +287,7 @@ impl Learner {
             .filter(|(_, valid)| **valid)
             .map(|(pose, _)| *pose)
             .collect();
-        let explorer = (options.exploration.proposals_per_iteration > 0)
+        let mut explorer = (options.exploration.proposals_per_iteration > 0)
             .then(|| Explorer::new(options.exploration, seeds.random::<u64>(), &valid))
             .transpose()?;
         let sketch_elapsed = sketch
@@ -297,7 +297,10 @@ impl Learner {
         let sketch_spent = sketch.as_ref().map_or(0, RoughSketch::spent_evaluations);
         let mut found = FoundSet::excluding(demonstrations);
         for grasp in sketch.as_ref().map_or(&[][..], RoughSketch::found) {
-            found.record(&grasp.pose, grasp.quality, grasp.evaluation, grasp.phase);
+            let new = found.record(&grasp.pose, grasp.quality, grasp.evaluation, grasp.phase);
+            if let (true, Some(explorer)) = (new, explorer.as_mut()) {
+                explorer.add(grasp.pose);
+            }
         }
         Ok(Self {
             samplers,
@@ -366,13 +369,14 @@ impl Learner {
             }
             let sample = current_sample(&self.samplers[self.turn]);
             self.turn = (self.turn + 1) % self.samplers.len();
-            self.explore()?;
             if iteration == Iteration::Sample {
                 self.grasps
                     .visit(&sample.pose, sample.quality, self.chain.len() as u64);
                 self.chain.push(sample);
                 done += 1;
             }
+            // After the chain's state is kept: a failing exploration leaves the chains whole.
+            self.explore()?;
             let report = Progress {
                 burn_in_done: self.sampler_stats().burn_in.iterations,
                 burn_in: self.burn_in * self.samplers.len() as u64,
