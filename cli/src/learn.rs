@@ -303,7 +303,7 @@ fn print_summary(object: &str, args: &LearnArgs, stats: &LearnerStats, found: &P
         stats.sketch_elapsed.as_secs_f64()
     );
     println!(
-        "  everything counted: {} valid grasps found in {} evaluations spent (sketch and chain; \
+        "  everything counted: {} valid grasps found in {} evaluations spent (sketch, chains and exploration; \
          the demonstrations' {} apart)",
         stats.found_grasps, stats.evaluations_spent, stats.demonstration_evaluations
     );

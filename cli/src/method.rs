@@ -20,7 +20,8 @@ use crate::error::{CliError, CliResult};
 pub enum MethodArg {
     /// MCMC Kameleon with darting between the demonstrations (the paper's method)
     Kameleon,
-    /// graspmc's default learner: a random-walk chain at each valid demonstration, no sketch
+    /// graspmc's default learner: a random-walk chain at each valid demonstration and an
+    /// exploration beside them, no sketch
     Default,
     /// Random-walk Metropolis–Hastings without darting (the baseline)
     RandomWalk,
