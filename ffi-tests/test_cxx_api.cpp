@@ -5,6 +5,7 @@
 // destroyed exactly once, also when registration fails) and move semantics.
 #include "graspmc.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -674,6 +675,18 @@ void learner() {
   const std::vector<graspmc::FoundGrasp> found = learner.found_grasps();
   CHECK(found.size() == stats.found_grasps && found.size() > grasps.size());
   CHECK(found.front().phase == GMC_LEARNER_PHASE_SKETCH && found.back().evaluation <= stats.evaluations_spent);
+
+  // graspmc's default learner: no sketch, chains at both demonstrations, the exploration's
+  // finds among the found grasps.
+  graspmc::LearnerOptions recommended = graspmc::learner_options_graspmc();
+  CHECK(recommended.chains == GMC_CHAINS_EACH_VALID_DEMONSTRATION && recommended.exploration_proposals > 0);
+  graspmc::Learner explorer = graspmc::Learner::create(evaluator, demonstrations, recommended);
+  CHECK(explorer.run(30));
+  const std::vector<graspmc::FoundGrasp> explored = explorer.found_grasps();
+  CHECK(explorer.stats().sketch_evaluations == 0 && explored.size() == explorer.stats().found_grasps);
+  CHECK(std::any_of(explored.begin(), explored.end(), [](const graspmc::FoundGrasp &grasp) {
+    return grasp.phase == GMC_LEARNER_PHASE_EXPLORATION && grasp.quality > 0.0;
+  }));
 
   // A throw in the progress function and one in the evaluator come through; the chain stands
   // and goes on.

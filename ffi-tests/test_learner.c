@@ -1,8 +1,10 @@
 /* The grasp learner through the C API, over a quality callback with two grasp regions (fast
  * enough for valgrind): runs, continuation equal to one run, cancellation from the progress
  * callback, a failing callback (CALLBACK_FAILED, chain kept, run continued), copying grasps
- * and the chain (BUFFER_TOO_SMALL), the statistics, bad options and NULL arguments; and the
- * bundled gripper and objects. */
+ * and the chain (BUFFER_TOO_SMALL), the statistics, bad options and NULL arguments; graspmc's
+ * default learner (chains at every demonstration, the exploration); and the bundled gripper
+ * and objects. */
+#include <stddef.h>
 #include <stdint.h>
 
 #include "gmc_check.h"
@@ -370,11 +372,98 @@ static void sketch_progress_and_invalid_demonstrations(void) {
   gmc_evaluator_free(evaluator);
 }
 
+static gmc_chain_sample explored_chain[ITERATIONS], plain_chain[ITERATIONS];
+static gmc_found_grasp explored[16384];
+
+/* graspmc's default learner from C: a chain at each valid demonstration and the exploration
+ * beside them, whose finds are valid found grasps of their own phase and change no chain; a
+ * struct of the first layout gets the paper's values for the fields it lacks; bad values are
+ * refused by field. */
+static void graspmc_default_learner(void) {
+  quality_state state = {0, -1, 0};
+  const gmc_evaluator *evaluator = make_evaluator(&state);
+  gmc_learner_options options, plain;
+  gmc_learner *learner, *without;
+  gmc_learner_statistics stats;
+  size_t count = 0, plain_count = 0, found_count = 0, i, exploring = 0;
+  gmc_pose demos[4];
+  gmc_learner *refused = NULL;
+
+  CHECK_OK(gmc_learner_options_graspmc(&options));
+  CHECK(options.struct_size == sizeof(gmc_learner_options));
+  CHECK(options.chains == GMC_CHAINS_EACH_VALID_DEMONSTRATION && options.exploration_proposals > 0);
+  CHECK(options.algorithm == GMC_ALGORITHM_RANDOM_WALK && options.dart_probability == 0.0);
+  CHECK_OK(gmc_learner_options_default(&plain));
+  CHECK(plain.chains == GMC_CHAINS_BEST_DEMONSTRATION && plain.exploration_proposals == 0);
+  CHECK_STATUS(gmc_learner_options_graspmc(NULL), GMC_STATUS_NULL_POINTER, "out");
+
+  options.seed = 11;
+  learner = make_learner(evaluator, &options);
+  CHECK_OK(gmc_learner_run(learner, 100, NULL, NULL));
+  stats.struct_size = sizeof stats;
+  CHECK_OK(gmc_learner_stats(learner, &stats));
+  CHECK_OK(gmc_learner_found_grasps(learner, explored, 16384, &found_count));
+  CHECK(found_count == stats.found_grasps && found_count > stats.distinct_grasps);
+  for (i = 0; i < found_count; i++) {
+    double quality = fmax(region_quality(&explored[i].pose, &HANDLES[0]), region_quality(&explored[i].pose, &HANDLES[1]));
+    CHECK(explored[i].quality > 0.0 && explored[i].quality == quality);
+    CHECK(explored[i].evaluation >= 1 && explored[i].evaluation <= stats.evaluations_spent);
+    if (explored[i].phase == GMC_LEARNER_PHASE_EXPLORATION) exploring++;
+  }
+  CHECK(exploring > 0 && exploring < found_count);
+  CHECK(stats.sketch_evaluations == 0);
+
+  /* The same chains without the exploration. */
+  plain = options;
+  plain.exploration_proposals = 0;
+  without = make_learner(evaluator, &plain);
+  CHECK_OK(gmc_learner_run(without, 100, NULL, NULL));
+  CHECK_OK(gmc_learner_chain(learner, explored_chain, ITERATIONS, &count));
+  CHECK_OK(gmc_learner_chain(without, plain_chain, ITERATIONS, &plain_count));
+  CHECK(count == plain_count && count >= 100);
+  CHECK(memcmp(explored_chain, plain_chain, count * sizeof explored_chain[0]) == 0);
+  gmc_learner_free(without);
+  gmc_learner_free(learner);
+
+  /* A caller of the first layout: chains and exploration as the paper's (one chain, none). */
+  plain = options;
+  plain.struct_size = (uint32_t)(offsetof(gmc_learner_options, sketch_seed) + sizeof(uint64_t));
+  learner = make_learner(evaluator, &plain);
+  plain = options;
+  plain.chains = GMC_CHAINS_BEST_DEMONSTRATION;
+  plain.exploration_proposals = 0;
+  without = make_learner(evaluator, &plain);
+  CHECK_OK(gmc_learner_run(learner, 50, NULL, NULL));
+  CHECK_OK(gmc_learner_run(without, 50, NULL, NULL));
+  CHECK_OK(gmc_learner_chain(learner, explored_chain, ITERATIONS, &count));
+  CHECK_OK(gmc_learner_chain(without, plain_chain, ITERATIONS, &plain_count));
+  CHECK(count == 50 && plain_count == 50);
+  CHECK(memcmp(explored_chain, plain_chain, count * sizeof explored_chain[0]) == 0);
+  gmc_learner_free(without);
+  gmc_learner_free(learner);
+
+  demonstrations(demos);
+  plain = options;
+  plain.chains = 7;
+  CHECK_STATUS(gmc_learner_new(evaluator, demos, 4, &plain, &refused), GMC_STATUS_INVALID_ARGUMENT, "options.chains");
+  plain = options;
+  plain.exploration_tournament = 0;
+  CHECK_STATUS(gmc_learner_new(evaluator, demos, 4, &plain, &refused), GMC_STATUS_INVALID_ARGUMENT,
+               "options.exploration_tournament");
+  plain = options;
+  plain.exploration_position_step = -1.0;
+  CHECK_STATUS(gmc_learner_new(evaluator, demos, 4, &plain, &refused), GMC_STATUS_INVALID_ARGUMENT,
+               "options.exploration_position_step");
+  CHECK(refused == NULL);
+  gmc_evaluator_free(evaluator);
+}
+
 int main(void) {
   runs_continue_and_cancel();
   statistics_add_up();
   found_grasps_and_spent_evaluations();
   sketch_progress_and_invalid_demonstrations();
+  graspmc_default_learner();
   a_failing_callback_keeps_the_chain();
   bad_arguments();
   bundled_assets();

@@ -163,6 +163,18 @@
 #define GMC_BIAS_STRONG 2
 
 /**
+ * `gmc_learner_options.chains`: one chain, at the demonstration of highest quality (the
+ * paper's).
+ */
+#define GMC_CHAINS_BEST_DEMONSTRATION 0
+
+/**
+ * `gmc_learner_options.chains`: one chain at each valid demonstration, advanced in turn, each
+ * with its own burn-in and generator (graspmc's default learner).
+ */
+#define GMC_CHAINS_EACH_VALID_DEMONSTRATION 1
+
+/**
  * `gmc_learner_progress.phase`: drawing the rough sketch.
  */
 #define GMC_LEARNER_PHASE_SKETCH 0
@@ -179,7 +191,7 @@
 
 /**
  * `gmc_found_grasp.phase`: a proposal of the exploration beside the chains (graspmc's
- * default learner in Rust; the C options make the paper's learner, which does not explore).
+ * default learner, `gmc_learner_options_graspmc`; the paper's learner does not explore).
  */
 #define GMC_LEARNER_PHASE_EXPLORATION 3
 
@@ -970,21 +982,25 @@ typedef struct gmc_gws_result {
 } gmc_gws_result;
 
 /**
- * How `gmc_learner_new` sets up the learner; fill it with `gmc_learner_options_default`
- * (the paper's parameters). Metres and radians.
+ * How `gmc_learner_new` sets up the learner. Metres and radians. Fill it with
+ * `gmc_learner_options_default` for the paper's learner, or with `gmc_learner_options_graspmc`
+ * for graspmc's default learner (the Rust API's default, docs/design.md, "The learner"); the
+ * "default" of each field below is the paper's, which is also what a caller's struct built
+ * against an older header (a smaller `struct_size`) gets for the fields it lacks.
  *
- * These options make the paper's learner (one chain, Kameleon or the random walk, with
- * darting), as `gmc_learner_options_default` does: graspmc's default learner of the Rust API
- * (a chain at each valid demonstration and an exploration beside them, docs/design.md, "The
- * learner") is not reachable from C.
+ * The paper's learner: a Kameleon learner first draws a rough sketch: random-walk
+ * Metropolis–Hastings chains from the demonstrations (steps `walk_position_step`,
+ * `walk_rotation_step`) whose proposals make the points its subsample is drawn from, at the
+ * `bias` level. The chain starts at the demonstration of highest quality; each iteration is,
+ * with probability `dart_probability`, a dart between regions around the demonstrations, else
+ * a local step of `algorithm`. The first `gmc_learner_run` runs `burn_in` iterations first
+ * (the subsample redrawn before each, ν learnt if `learn_scale`); after it all is frozen.
  *
- * A Kameleon learner first draws a rough sketch: random-walk Metropolis–Hastings chains from
- * the demonstrations (steps `walk_position_step`, `walk_rotation_step`) whose proposals make
- * the points its subsample is drawn from, at the `bias` level. The chain starts at the
- * demonstration of highest quality; each iteration is, with probability `dart_probability`, a
- * dart between regions around the demonstrations, else a local step of `algorithm`. The first
- * `gmc_learner_run` runs `burn_in` iterations first (the subsample redrawn before each, ν
- * learnt if `learn_scale`); after it all is frozen.
+ * graspmc's default learner: `chains = GMC_CHAINS_EACH_VALID_DEMONSTRATION` (a random-walk
+ * chain at each valid demonstration, `burn_in` each), no sketch, no darts, and an exploration
+ * beside the chains (`exploration_proposals` evaluations per iteration), which searches from
+ * the least crowded valid grasps known; its finds are found grasps (`gmc_learner_found_grasps`,
+ * phase `GMC_LEARNER_PHASE_EXPLORATION`), never chain states, so it changes no chain.
  */
 typedef struct gmc_learner_options {
   /**
@@ -1078,6 +1094,39 @@ typedef struct gmc_learner_options {
    * Seed of the sketch's walk (default 0).
    */
   uint64_t sketch_seed;
+  /**
+   * Where the chains start: `GMC_CHAINS_BEST_DEMONSTRATION` (default) or
+   * `GMC_CHAINS_EACH_VALID_DEMONSTRATION`.
+   */
+  uint32_t chains;
+  /**
+   * Exploration proposals per iteration of the chains; 0 = no exploration (default 0;
+   * graspmc's default learner: 9).
+   */
+  size_t exploration_proposals;
+  /**
+   * The position step (metres, positive) of an exploration proposal from its parent
+   * (default 0.006).
+   */
+  double exploration_position_step;
+  /**
+   * The rotation step (radians, positive) of an exploration proposal (default 0.025).
+   */
+  double exploration_rotation_step;
+  /**
+   * How far apart (metres, positive) two valid grasps' positions may be to count as
+   * neighbours in the exploration's crowding (default 0.01)...
+   */
+  double exploration_neighbour_distance;
+  /**
+   * ... and their orientations (radians, positive; default 0.25).
+   */
+  double exploration_neighbour_angle;
+  /**
+   * How many valid grasps are drawn for each parent choice, the least crowded taken (at
+   * least 1; default 16).
+   */
+  size_t exploration_tournament;
 } gmc_learner_options;
 
 /**
@@ -1198,8 +1247,8 @@ typedef struct gmc_found_grasp {
   uint64_t evaluation;
   /**
    * Where it was evaluated: `GMC_LEARNER_PHASE_SKETCH`, `GMC_LEARNER_PHASE_BURN_IN` or
-   * `GMC_LEARNER_PHASE_SAMPLING` (`GMC_LEARNER_PHASE_EXPLORATION` is never given for a
-   * learner the C options make).
+   * `GMC_LEARNER_PHASE_SAMPLING`, or `GMC_LEARNER_PHASE_EXPLORATION` (found by the
+   * exploration beside the chains, when `exploration_proposals > 0`).
    */
   uint32_t phase;
 } gmc_found_grasp;
@@ -2053,12 +2102,22 @@ gmc_status gmc_gws_evaluate(const struct gmc_contact *contacts,
                             struct gmc_gws_result *out);
 
 /**
- * Fills `*out` with the defaults (see `gmc_learner_options`), `struct_size` included.
+ * Fills `*out` with the paper's learner (the defaults of `gmc_learner_options`),
+ * `struct_size` included.
  *
  * # Safety
  * `out` is NULL or valid for writing one `gmc_learner_options`.
  */
 GMC_MUST_USE gmc_status gmc_learner_options_default(struct gmc_learner_options *out);
+
+/**
+ * Fills `*out` with graspmc's default learner (see `gmc_learner_options`; the Rust API's
+ * `LearnerOptions::default`), `struct_size` included.
+ *
+ * # Safety
+ * `out` is NULL or valid for writing one `gmc_learner_options`.
+ */
+GMC_MUST_USE gmc_status gmc_learner_options_graspmc(struct gmc_learner_options *out);
 
 /**
  * Creates a learner over `evaluator` from `count >= 1` demonstrated grasps (gripper frame in

@@ -928,6 +928,14 @@ class Sampler : public detail::UniqueHandle<gmc_sampler, gmc_sampler_free> {
   return options;
 }
 
+/// graspmc's default learner (gmc_learner_options_graspmc): a random-walk chain at each valid
+/// demonstration and an exploration beside the chains.
+[[nodiscard]] inline LearnerOptions learner_options_graspmc() {
+  LearnerOptions options;
+  detail::check(gmc_learner_options_graspmc(&options));
+  return options;
+}
+
 /// Called after every iteration of Learner::run(); return false to stop the run there.
 using ProgressFunction = std::function<bool(const LearnerProgress &)>;
 

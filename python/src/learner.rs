@@ -6,8 +6,8 @@ use std::sync::{Arc, Mutex};
 
 use graspmc::evaluate::GraspEvaluator;
 use graspmc::learner::{
-    Bias, Learner as CoreLearner, LearnerError, LearnerOptions, LearnerStats, RegionCovariances, RunEnd,
-    SearchPhase,
+    Bias, ChainStarts, Learner as CoreLearner, LearnerError, LearnerOptions, LearnerStats, RegionCovariances,
+    RunEnd, SearchPhase,
 };
 use graspmc::sampler::MoveCounts;
 use numpy::IntoPyArray;
@@ -38,12 +38,34 @@ fn learner_options(options: Option<&Bound<'_, PyDict>>) -> PyResult<LearnerOptio
     let mut settings = match algorithm.as_deref() {
         None | Some("kameleon") => LearnerOptions::paper(),
         Some("random_walk") => LearnerOptions::random_walk(),
+        Some("default") => LearnerOptions::default(),
         Some(other) => {
             return Err(PyValueError::new_err(format!(
-                "learner option `algorithm` is `{other}`; it must be `kameleon` or `random_walk`"
+                "learner option `algorithm` is `{other}`; it must be `kameleon`, `random_walk` or `default`"
             )));
         }
     };
+    if let Some(chains) = keywords.take::<String>("chains")? {
+        settings.chains = match chains.as_str() {
+            "best" => ChainStarts::Best,
+            "each_valid_demonstration" => ChainStarts::EachValidDemonstration,
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "learner option `chains` is `{other}`; it must be `best` or `each_valid_demonstration`"
+                )));
+            }
+        };
+    }
+    let exploration = &mut settings.exploration;
+    keywords.set("exploration_proposals", &mut exploration.proposals_per_iteration)?;
+    keywords.set("exploration_position_step", &mut exploration.steps.position)?;
+    keywords.set("exploration_rotation_step", &mut exploration.steps.rotation)?;
+    keywords.set(
+        "exploration_neighbour_distance",
+        &mut exploration.neighbour_distance,
+    )?;
+    keywords.set("exploration_neighbour_angle", &mut exploration.neighbour_angle)?;
+    keywords.set("exploration_tournament", &mut exploration.tournament)?;
     if let Some(bias) = keywords.take::<String>("bias")? {
         settings.sketch.bias = *Bias::ALL.iter().find(|b| b.name() == bias).ok_or_else(|| {
             PyValueError::new_err(format!(
@@ -154,7 +176,11 @@ impl Learner {
 #[pymethods]
 impl Learner {
     /// A learner over `evaluator` from `demonstrations` (N, 7). Options (keywords; the paper's
-    /// defaults when absent): algorithm ("kameleon" or "random_walk"), bias ("impartial",
+    /// defaults when absent): algorithm ("kameleon", "random_walk", or "default": graspmc's
+    /// default learner, chains at every valid demonstration and an exploration beside them),
+    /// chains ("best" or "each_valid_demonstration"), exploration_proposals (0: none),
+    /// exploration_position_step, exploration_rotation_step, exploration_neighbour_distance,
+    /// exploration_neighbour_angle, exploration_tournament, bias ("impartial",
     /// "weak", "strong"), sketch_size, strong_valid, sketch_max_evaluations, sketch_seed,
     /// sketch_position_step, sketch_rotation_step, translation_weight, kernel_length_unit,
     /// kernel_width, burn_in, subsample_size, scale, learn_scale, position_noise,

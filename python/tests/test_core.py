@@ -331,6 +331,25 @@ def test_learner_learns_valid_grasps_deterministically(franka_on_pitcher, pitche
     assert not np.array_equal(other_seed.chain()["poses"], first.chain()["poses"])
 
 
+def test_default_learner_explores_beside_unchanged_chains(franka_on_pitcher, pitcher_demonstrations):
+    poses = pitcher_demonstrations.poses
+    explorer = graspmc.Learner(franka_on_pitcher, poses, algorithm="default", seed=5)
+    assert explorer.run(40) == "completed"
+    stats = explorer.stats()
+    found = explorer.found()
+    assert stats["sketch_evaluations"]["total"] == 0 and len(found["qualities"]) == stats["found_grasps"]
+    assert "exploration" in set(found["phases"]) and stats["found_grasps"] > stats["distinct_grasps"]
+    # Every find is valid for the evaluator with the ε the learner recorded.
+    checked = franka_on_pitcher.evaluate(found["poses"])
+    np.testing.assert_array_equal(checked.statuses, 0)
+    np.testing.assert_array_equal(checked.epsilons, found["qualities"])
+    # The exploration changes no chain.
+    chains_alone = graspmc.Learner(franka_on_pitcher, poses, algorithm="default", seed=5, exploration_proposals=0)
+    chains_alone.run(40)
+    np.testing.assert_array_equal(chains_alone.chain()["poses"], explorer.chain()["poses"])
+    assert set(chains_alone.found()["phases"]) <= {"burn_in", "sampling"}
+
+
 def test_learner_progress_cancels_and_exceptions_come_out(franka_on_pitcher, pitcher_demonstrations):
     learner = small_learner(franka_on_pitcher, pitcher_demonstrations, algorithm="random_walk")
     reports = []
@@ -368,8 +387,12 @@ def test_learner_refuses_bad_options_and_demonstrations(franka_on_pitcher, pitch
         graspmc.Learner(franka_on_pitcher, poses, iterations=10)
     with pytest.raises(graspmc.InvalidArgument, match="dart_probability"):
         graspmc.Learner(franka_on_pitcher, poses, dart_probability=1.5)
-    with pytest.raises(ValueError, match="`kameleon` or `random_walk`"):
+    with pytest.raises(ValueError, match="`kameleon`, `random_walk` or `default`"):
         graspmc.Learner(franka_on_pitcher, poses, algorithm="gibbs")
+    with pytest.raises(ValueError, match="`best` or `each_valid_demonstration`"):
+        graspmc.Learner(franka_on_pitcher, poses, algorithm="default", chains="all")
+    with pytest.raises(graspmc.InvalidArgument, match="exploration_tournament"):
+        graspmc.Learner(franka_on_pitcher, poses, algorithm="default", exploration_tournament=0)
     with pytest.raises(TypeError, match="learner option `burn_in`"):
         graspmc.Learner(franka_on_pitcher, poses, burn_in="many")
     with pytest.raises(graspmc.GraspmcError, match="demonstration"):

@@ -31,21 +31,32 @@ pub const GMC_BIAS_WEAK: u32 = 1;
 /// `gmc_learner_options.bias`: a sketch with `strong_valid` valid grasps.
 pub const GMC_BIAS_STRONG: u32 = 2;
 
-/// How `gmc_learner_new` sets up the learner; fill it with `gmc_learner_options_default`
-/// (the paper's parameters). Metres and radians.
+/// `gmc_learner_options.chains`: one chain, at the demonstration of highest quality (the
+/// paper's).
+pub const GMC_CHAINS_BEST_DEMONSTRATION: u32 = 0;
+/// `gmc_learner_options.chains`: one chain at each valid demonstration, advanced in turn, each
+/// with its own burn-in and generator (graspmc's default learner).
+pub const GMC_CHAINS_EACH_VALID_DEMONSTRATION: u32 = 1;
+
+/// How `gmc_learner_new` sets up the learner. Metres and radians. Fill it with
+/// `gmc_learner_options_default` for the paper's learner, or with `gmc_learner_options_graspmc`
+/// for graspmc's default learner (the Rust API's default, docs/design.md, "The learner"); the
+/// "default" of each field below is the paper's, which is also what a caller's struct built
+/// against an older header (a smaller `struct_size`) gets for the fields it lacks.
 ///
-/// These options make the paper's learner (one chain, Kameleon or the random walk, with
-/// darting), as `gmc_learner_options_default` does: graspmc's default learner of the Rust API
-/// (a chain at each valid demonstration and an exploration beside them, docs/design.md, "The
-/// learner") is not reachable from C.
+/// The paper's learner: a Kameleon learner first draws a rough sketch: random-walk
+/// Metropolis–Hastings chains from the demonstrations (steps `walk_position_step`,
+/// `walk_rotation_step`) whose proposals make the points its subsample is drawn from, at the
+/// `bias` level. The chain starts at the demonstration of highest quality; each iteration is,
+/// with probability `dart_probability`, a dart between regions around the demonstrations, else
+/// a local step of `algorithm`. The first `gmc_learner_run` runs `burn_in` iterations first
+/// (the subsample redrawn before each, ν learnt if `learn_scale`); after it all is frozen.
 ///
-/// A Kameleon learner first draws a rough sketch: random-walk Metropolis–Hastings chains from
-/// the demonstrations (steps `walk_position_step`, `walk_rotation_step`) whose proposals make
-/// the points its subsample is drawn from, at the `bias` level. The chain starts at the
-/// demonstration of highest quality; each iteration is, with probability `dart_probability`, a
-/// dart between regions around the demonstrations, else a local step of `algorithm`. The first
-/// `gmc_learner_run` runs `burn_in` iterations first (the subsample redrawn before each, ν
-/// learnt if `learn_scale`); after it all is frozen.
+/// graspmc's default learner: `chains = GMC_CHAINS_EACH_VALID_DEMONSTRATION` (a random-walk
+/// chain at each valid demonstration, `burn_in` each), no sketch, no darts, and an exploration
+/// beside the chains (`exploration_proposals` evaluations per iteration), which searches from
+/// the least crowded valid grasps known; its finds are found grasps (`gmc_learner_found_grasps`,
+/// phase `GMC_LEARNER_PHASE_EXPLORATION`), never chain states, so it changes no chain.
 #[repr(C)]
 #[derive(Clone, Copy, Debug)]
 pub struct gmc_learner_options {
@@ -96,6 +107,25 @@ pub struct gmc_learner_options {
     pub sketch_max_evaluations: usize,
     /// Seed of the sketch's walk (default 0).
     pub sketch_seed: u64,
+    /// Where the chains start: `GMC_CHAINS_BEST_DEMONSTRATION` (default) or
+    /// `GMC_CHAINS_EACH_VALID_DEMONSTRATION`.
+    pub chains: u32,
+    /// Exploration proposals per iteration of the chains; 0 = no exploration (default 0;
+    /// graspmc's default learner: 9).
+    pub exploration_proposals: usize,
+    /// The position step (metres, positive) of an exploration proposal from its parent
+    /// (default 0.006).
+    pub exploration_position_step: f64,
+    /// The rotation step (radians, positive) of an exploration proposal (default 0.025).
+    pub exploration_rotation_step: f64,
+    /// How far apart (metres, positive) two valid grasps' positions may be to count as
+    /// neighbours in the exploration's crowding (default 0.01)...
+    pub exploration_neighbour_distance: f64,
+    /// ... and their orientations (radians, positive; default 0.25).
+    pub exploration_neighbour_angle: f64,
+    /// How many valid grasps are drawn for each parent choice, the least crowded taken (at
+    /// least 1; default 16).
+    pub exploration_tournament: usize,
 }
 
 /// Where a run is; passed to the progress callback of `gmc_learner_run` after every iteration.
@@ -145,7 +175,7 @@ pub const GMC_LEARNER_PHASE_BURN_IN: u32 = 1;
 /// `gmc_learner_progress.phase`: a post-burn-in iteration.
 pub const GMC_LEARNER_PHASE_SAMPLING: u32 = 2;
 /// `gmc_found_grasp.phase`: a proposal of the exploration beside the chains (graspmc's
-/// default learner in Rust; the C options make the paper's learner, which does not explore).
+/// default learner, `gmc_learner_options_graspmc`; the paper's learner does not explore).
 pub const GMC_LEARNER_PHASE_EXPLORATION: u32 = 3;
 
 /// The progress callback of `gmc_learner_run` (after every iteration) and of
@@ -183,8 +213,8 @@ pub struct gmc_found_grasp {
     /// included (from 1; the sketch's walk first, the demonstrations' not counted).
     pub evaluation: u64,
     /// Where it was evaluated: `GMC_LEARNER_PHASE_SKETCH`, `GMC_LEARNER_PHASE_BURN_IN` or
-    /// `GMC_LEARNER_PHASE_SAMPLING` (`GMC_LEARNER_PHASE_EXPLORATION` is never given for a
-    /// learner the C options make).
+    /// `GMC_LEARNER_PHASE_SAMPLING`, or `GMC_LEARNER_PHASE_EXPLORATION` (found by the
+    /// exploration beside the chains, when `exploration_proposals > 0`).
     pub phase: u32,
 }
 
@@ -275,7 +305,8 @@ pub struct gmc_learner {
     inner: Exclusive<Learner>,
 }
 
-/// The minimum `struct_size` of `gmc_learner_options` (its only layout so far).
+/// The minimum `struct_size` of `gmc_learner_options`: its first published layout ended at
+/// `sketch_seed`; `chains` and the `exploration_*` fields came after it.
 const OPTIONS_MINIMUM_SIZE: usize = first_layout_size!(gmc_learner_options, sketch_seed);
 /// The minimum `struct_size` of `gmc_learner_statistics`: its first published layout ended at
 /// `proposal_scale`; `evaluations`, `sketch_evaluating_seconds`, `evaluations_spent`,
@@ -283,36 +314,61 @@ const OPTIONS_MINIMUM_SIZE: usize = first_layout_size!(gmc_learner_options, sket
 const STATISTICS_MINIMUM_SIZE: usize = first_layout_size!(gmc_learner_statistics, proposal_scale);
 
 impl Default for gmc_learner_options {
+    /// The paper's learner.
     fn default() -> Self {
-        let options = LearnerOptions::paper();
-        Self {
-            struct_size: size_of::<Self>() as u32,
-            algorithm: GMC_ALGORITHM_KAMELEON,
-            bias: GMC_BIAS_IMPARTIAL,
-            seed: options.seed,
-            burn_in: options.burn_in,
-            translation_weight: options.translation_weight,
-            kernel_length_unit: options.kernel_length_unit,
-            kernel_width: 0.0,
-            subsample: options.subsample_size,
-            proposal_scale: options.scale,
-            learn_scale: options.learn_scale,
-            position_noise: options.position_noise,
-            rotation_noise: options.rotation_noise,
-            walk_position_step: options.walk.position,
-            walk_rotation_step: options.walk.rotation,
-            dart_probability: options.dart_probability,
-            dart_radius: options.dart_radius,
-            dart_covariances: std::ptr::null(),
-            sketch_size: options.sketch.size,
-            strong_valid: options.sketch.strong_valid,
-            sketch_max_evaluations: options.sketch.max_evaluations,
-            sketch_seed: options.sketch.seed,
-        }
+        c_learner_options(&LearnerOptions::paper())
     }
 }
 
-/// Fills `*out` with the defaults (see `gmc_learner_options`), `struct_size` included.
+/// The C options of `options` (whose region covariances, if given, C cannot carry: they are
+/// never given here).
+fn c_learner_options(options: &LearnerOptions) -> gmc_learner_options {
+    let exploration = options.exploration;
+    gmc_learner_options {
+        struct_size: size_of::<gmc_learner_options>() as u32,
+        algorithm: match options.algorithm {
+            LearnerAlgorithm::Kameleon => GMC_ALGORITHM_KAMELEON,
+            LearnerAlgorithm::RandomWalk => GMC_ALGORITHM_RANDOM_WALK,
+        },
+        bias: match options.sketch.bias {
+            Bias::Impartial => GMC_BIAS_IMPARTIAL,
+            Bias::Weak => GMC_BIAS_WEAK,
+            Bias::Strong => GMC_BIAS_STRONG,
+        },
+        seed: options.seed,
+        burn_in: options.burn_in,
+        translation_weight: options.translation_weight,
+        kernel_length_unit: options.kernel_length_unit,
+        kernel_width: options.kernel_width.unwrap_or(0.0),
+        subsample: options.subsample_size,
+        proposal_scale: options.scale,
+        learn_scale: options.learn_scale,
+        position_noise: options.position_noise,
+        rotation_noise: options.rotation_noise,
+        walk_position_step: options.walk.position,
+        walk_rotation_step: options.walk.rotation,
+        dart_probability: options.dart_probability,
+        dart_radius: options.dart_radius,
+        dart_covariances: std::ptr::null(),
+        sketch_size: options.sketch.size,
+        strong_valid: options.sketch.strong_valid,
+        sketch_max_evaluations: options.sketch.max_evaluations,
+        sketch_seed: options.sketch.seed,
+        chains: match options.chains {
+            ChainStarts::Best => GMC_CHAINS_BEST_DEMONSTRATION,
+            ChainStarts::EachValidDemonstration => GMC_CHAINS_EACH_VALID_DEMONSTRATION,
+        },
+        exploration_proposals: exploration.proposals_per_iteration,
+        exploration_position_step: exploration.steps.position,
+        exploration_rotation_step: exploration.steps.rotation,
+        exploration_neighbour_distance: exploration.neighbour_distance,
+        exploration_neighbour_angle: exploration.neighbour_angle,
+        exploration_tournament: exploration.tournament,
+    }
+}
+
+/// Fills `*out` with the paper's learner (the defaults of `gmc_learner_options`),
+/// `struct_size` included.
 ///
 /// # Safety
 /// `out` is NULL or valid for writing one `gmc_learner_options`.
@@ -321,6 +377,22 @@ impl Default for gmc_learner_options {
 pub unsafe extern "C" fn gmc_learner_options_default(out: *mut gmc_learner_options) -> gmc_status {
     // SAFETY: per the contract.
     ffi_guard!({ unsafe { write_default(out, "out") } })
+}
+
+/// Fills `*out` with graspmc's default learner (see `gmc_learner_options`; the Rust API's
+/// `LearnerOptions::default`), `struct_size` included.
+///
+/// # Safety
+/// `out` is NULL or valid for writing one `gmc_learner_options`.
+#[unsafe(no_mangle)]
+#[must_use]
+pub unsafe extern "C" fn gmc_learner_options_graspmc(out: *mut gmc_learner_options) -> gmc_status {
+    ffi_guard!({
+        let out = Output::new(out, "out")?;
+        // SAFETY: per the contract.
+        unsafe { out.write(c_learner_options(&LearnerOptions::default())) };
+        Ok(())
+    })
 }
 
 /// Creates a learner over `evaluator` from `count >= 1` demonstrated grasps (gripper frame in
@@ -789,6 +861,19 @@ unsafe fn learner_options(raw: &gmc_learner_options, count: usize) -> Result<Lea
             ));
         }
     };
+    let chains = match raw.chains {
+        GMC_CHAINS_BEST_DEMONSTRATION => ChainStarts::Best,
+        GMC_CHAINS_EACH_VALID_DEMONSTRATION => ChainStarts::EachValidDemonstration,
+        other => {
+            return Err(FfiError::invalid_argument(
+                "options.chains",
+                format!(
+                    "unknown value {other} (GMC_CHAINS_BEST_DEMONSTRATION = {GMC_CHAINS_BEST_DEMONSTRATION}, \
+                     GMC_CHAINS_EACH_VALID_DEMONSTRATION = {GMC_CHAINS_EACH_VALID_DEMONSTRATION})"
+                ),
+            ));
+        }
+    };
     let region_covariances = if raw.dart_covariances.is_null() {
         RegionCovariances::FromSketch
     } else {
@@ -837,9 +922,17 @@ unsafe fn learner_options(raw: &gmc_learner_options, count: usize) -> Result<Lea
         dart_probability: raw.dart_probability,
         dart_radius: raw.dart_radius,
         region_covariances,
-        // The C options describe the paper's learner: one chain, no exploration.
-        chains: ChainStarts::Best,
-        exploration: ExplorationOptions::default(),
+        chains,
+        exploration: ExplorationOptions {
+            proposals_per_iteration: raw.exploration_proposals,
+            steps: WalkSteps {
+                position: raw.exploration_position_step,
+                rotation: raw.exploration_rotation_step,
+            },
+            neighbour_distance: raw.exploration_neighbour_distance,
+            neighbour_angle: raw.exploration_neighbour_angle,
+            tournament: raw.exploration_tournament,
+        },
         seed: raw.seed,
     })
 }
