@@ -307,15 +307,8 @@ fn handle_evaluator() -> Arc<dyn GraspEvaluator> {
 /// `options` run on the closed-form quality from the handles until `budget` evaluations.
 fn run_to_budget(options: &LearnerOptions, budget: u64) -> Learner {
     let mut learner = Learner::new(handle_evaluator(), &handles(), options, None).unwrap();
-    learner
-        .run(usize::MAX, |progress| {
-            if progress.evaluations_spent >= budget {
-                ControlFlow::Break(())
-            } else {
-                ControlFlow::Continue(())
-            }
-        })
-        .unwrap();
+    learner.run_until_spent(budget).unwrap();
+    assert!(learner.evaluations_spent() >= budget);
     learner
 }
 

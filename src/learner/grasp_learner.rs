@@ -339,6 +339,26 @@ impl Learner {
         ran
     }
 
+    /// Runs on until the learner has spent at least `evaluations` evaluations, everything
+    /// counted ([`LearnerStats::evaluations_spent`]; the last iteration may pass it by a few).
+    /// Returns at once when it has spent them already.
+    ///
+    /// # Errors
+    /// As [`Learner::run`].
+    pub fn run_until_spent(&mut self, evaluations: u64) -> Result<(), LearnerError> {
+        if self.evaluations_spent() >= evaluations {
+            return Ok(());
+        }
+        self.run(usize::MAX, |progress| {
+            if progress.evaluations_spent >= evaluations {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        })
+        .map(|_| ())
+    }
+
     fn run_untimed(
         &mut self,
         iterations: usize,

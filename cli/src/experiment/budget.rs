@@ -260,13 +260,7 @@ fn measure_run(
             )
             .map_err(|e| learner_error(e, &context))?;
             learner
-                .run(usize::MAX, |progress| {
-                    if progress.evaluations_spent >= budget {
-                        ControlFlow::Break(())
-                    } else {
-                        ControlFlow::Continue(())
-                    }
-                })
+                .run_until_spent(budget)
                 .map_err(|e| learner_error(e, &context))?;
             let stats = learner.stats();
             let moves = stats.sampler.sampling;
