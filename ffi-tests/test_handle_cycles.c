@@ -256,6 +256,11 @@ static const cycle CYCLE_KINDS[] = {
 int main(void) {
   const int instrumented = GMC_UNDER_ASAN || getenv("GMC_TEST_UNDER_VALGRIND") != NULL;
   size_t kind;
+  /* Read both once first: their first call faults in stdio's and the reader's own pages,
+   * which would otherwise count as the first kind's growth (measured on the URDF gripper:
+   * 216-264 KiB of resident set without this, 4-12 KiB with it). */
+  (void)resident_bytes();
+  (void)heap_in_use();
   shared_quality = quality_evaluator();
   shared_gripper = gmc_fixture_box_gripper();
   shared_cube = gmc_fixture_cube();
