@@ -155,6 +155,12 @@ pub struct Learner {
     found: FoundSet,
 }
 
+/// Evaluations spent, everything counted: the sketch's `sketch_spent` and those of `tally`
+/// (the chains' and the exploration's) but its `demonstrations`.
+fn spent_evaluations(sketch_spent: u64, tally: &EvaluationTally, demonstrations: u64) -> u64 {
+    sketch_spent + (tally.counts.total() - demonstrations)
+}
+
 /// A chain's state with its exact quality.
 fn current_sample(sampler: &PoseSampler<GraspDensity>) -> ChainSample {
     let state = sampler.state();
@@ -431,7 +437,7 @@ impl Learner {
                     },
                     other => other,
                 })?;
-            let spent = self.sketch_spent + (self.tally.counts.total() - self.demonstrations);
+            let spent = spent_evaluations(self.sketch_spent, &self.tally, self.demonstrations);
             if self
                 .found
                 .record(&pose, state.aux.quality, spent, SearchPhase::Exploration)
@@ -462,10 +468,10 @@ impl Learner {
         self.found.grasps()
     }
 
-    /// Evaluations spent so far, everything counted: the sketch's walk (given or drawn) and
-    /// the chain's, failed ones included; the demonstrations' not.
+    /// Evaluations spent so far, everything counted: the sketch's walk (given or drawn), the
+    /// chains' and the exploration's, failed ones included; the demonstrations' not.
     pub fn evaluations_spent(&self) -> u64 {
-        self.sketch_spent + (self.tally.counts.total() - self.demonstrations)
+        spent_evaluations(self.sketch_spent, &self.tally, self.demonstrations)
     }
 
     /// The rough sketch in use (none for the random walk).
