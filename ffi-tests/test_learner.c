@@ -31,10 +31,15 @@ static double region_quality(const gmc_pose *grasp, const gmc_pose *handle) {
   return fmax(0.0, 1.0 - offset - turn * turn);
 }
 
+/* The quality of both regions: the better of the two. */
+static double two_region_quality(const gmc_pose *grasp) {
+  return fmax(region_quality(grasp, &HANDLES[0]), region_quality(grasp, &HANDLES[1]));
+}
+
 static int32_t two_regions(void *user_data, const gmc_pose *grasp, double *quality) {
   quality_state *state = (quality_state *)user_data;
   if (state->calls++ == state->fail_at) return 42;
-  *quality = fmax(region_quality(grasp, &HANDLES[0]), region_quality(grasp, &HANDLES[1]));
+  *quality = two_region_quality(grasp);
   return 0;
 }
 
@@ -116,7 +121,7 @@ static void runs_continue_and_cancel(void) {
 
   /* Every state of the chain is a valid grasp with the callback's quality. */
   for (i = 0; i < ITERATIONS; i++) {
-    double quality = fmax(region_quality(&whole[i].pose, &HANDLES[0]), region_quality(&whole[i].pose, &HANDLES[1]));
+    double quality = two_region_quality(&whole[i].pose);
     CHECK(whole[i].quality > 0.0 && whole[i].quality == quality);
   }
 
@@ -309,7 +314,7 @@ static void found_grasps_and_spent_evaluations(void) {
   CHECK(found[0].phase == GMC_LEARNER_PHASE_SKETCH);
   CHECK(found[count - 1].phase == GMC_LEARNER_PHASE_SAMPLING);
   for (i = 0; i < count; i++) {
-    double quality = fmax(region_quality(&found[i].pose, &HANDLES[0]), region_quality(&found[i].pose, &HANDLES[1]));
+    double quality = two_region_quality(&found[i].pose);
     CHECK(found[i].quality > 0.0 && found[i].quality == quality);
     CHECK(found[i].evaluation >= 1 && found[i].evaluation <= stats.evaluations_spent);
     if (i > 0) CHECK(found[i].evaluation > found[i - 1].evaluation && found[i].phase >= found[i - 1].phase);
@@ -405,7 +410,7 @@ static void graspmc_default_learner(void) {
   CHECK_OK(gmc_learner_found_grasps(learner, explored, 16384, &found_count));
   CHECK(found_count == stats.found_grasps && found_count > stats.distinct_grasps);
   for (i = 0; i < found_count; i++) {
-    double quality = fmax(region_quality(&explored[i].pose, &HANDLES[0]), region_quality(&explored[i].pose, &HANDLES[1]));
+    double quality = two_region_quality(&explored[i].pose);
     CHECK(explored[i].quality > 0.0 && explored[i].quality == quality);
     CHECK(explored[i].evaluation >= 1 && explored[i].evaluation <= stats.evaluations_spent);
     if (explored[i].phase == GMC_LEARNER_PHASE_EXPLORATION) exploring++;
