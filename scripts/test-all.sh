@@ -168,7 +168,7 @@ step "install, then build examples-c with find_package(GraspMC) and with pkg-con
 prefix=$(mktemp -d)
 trap 'rm -rf "$prefix"' EXIT
 cmake --install build/valgrind --prefix "$prefix/usr" >/dev/null
-test -L "$prefix/usr/lib/libgraspmc.so" && test -L "$prefix/usr/lib/libgraspmc.so.0.1"
+test -L "$prefix/usr/lib/libgraspmc.so" && test -L "$prefix/usr/lib/libgraspmc.so.0.2"
 test -f "$prefix/usr/include/graspmc.h" && test -f "$prefix/usr/include/graspmc.hpp"
 cmake -S examples-c -B "$prefix/examples" -DCMAKE_PREFIX_PATH="$prefix/usr" -DCMAKE_BUILD_TYPE=Release \
   -DGRASPMC_REQUIRE_DART=ON -DGRASPMC_REQUIRE_BULLET=ON >/dev/null

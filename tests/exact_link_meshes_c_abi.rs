@@ -12,8 +12,9 @@ use graspmc::evaluate::{BuiltinEvaluator, BuiltinOptions, GraspEvaluator, GraspS
 use graspmc::ffi::{
     GMC_GRASP_COLLISION, GMC_GRASP_NO_CONTACT, GMC_GRASP_NO_FORCE_CLOSURE, GMC_GRASP_VALID, gmc_contact,
     gmc_evaluator, gmc_evaluator_evaluate, gmc_evaluator_free, gmc_evaluator_new_builtin,
-    gmc_evaluator_options, gmc_evaluator_options_default, gmc_grasp_result, gmc_gripper, gmc_gripper_free,
-    gmc_gripper_load_urdf, gmc_object, gmc_object_free, gmc_object_new_bundled, gmc_pose, gmc_status,
+    gmc_evaluator_options, gmc_evaluator_options_default_sized, gmc_grasp_result, gmc_gripper,
+    gmc_gripper_free, gmc_gripper_load_urdf, gmc_object, gmc_object_free, gmc_object_new_bundled, gmc_pose,
+    gmc_status,
 };
 use graspmc::gripper::{Gripper, UrdfOptions};
 use graspmc::object::{GraspObject, ObjectOptions};
@@ -77,7 +78,10 @@ fn the_c_option_gives_the_results_of_the_rust_evaluator_bit_for_bit() {
         let mut evaluator: *const gmc_evaluator = std::ptr::null();
         // SAFETY: live handles and valid out-pointers.
         unsafe {
-            assert_eq!(gmc_evaluator_options_default(&mut options), gmc_status::Ok);
+            assert_eq!(
+                gmc_evaluator_options_default_sized(&mut options, size_of::<gmc_evaluator_options>()),
+                gmc_status::Ok
+            );
             options.exact_link_meshes = exact;
             assert_eq!(
                 gmc_evaluator_new_builtin(c_gripper, c_object, &options, &mut evaluator),

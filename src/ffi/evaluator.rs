@@ -15,7 +15,7 @@ use super::gmc_status;
 use super::gripper::gmc_gripper;
 use super::gws::{gmc_contact, gmc_gws_params, gws_error, read_gws_params};
 use super::object::gmc_object;
-use super::pointer::{Output, OutputArray, first_layout_size, read_options, read_sized, write_default};
+use super::pointer::{Output, OutputArray, first_layout_size, read_options, read_sized, write_sized};
 use super::pose::{gmc_pose, read_pose};
 use super::shared::SharedHandle;
 use super::sized_output::SizedOutput;
@@ -260,13 +260,32 @@ fn into_evaluator_handle(evaluator: Arc<dyn GraspEvaluator>) -> *const gmc_evalu
 /// contact prediction, 4 contacts per finger, a 1 mm closing reach, revolute fingers stopping
 /// 1 µm short.
 ///
+/// `size` is the caller's `sizeof(gmc_evaluator_options)`: only that many bytes are written and
+/// `struct_size` is set to them (the fields a newer library has and the caller's header lacks
+/// are left out). Call it through the header's `gmc_evaluator_options_default`, which passes the size.
+/// Fails with `GMC_STATUS_NULL_POINTER` for a NULL `options`, and with
+/// `GMC_STATUS_INVALID_ARGUMENT` for a `size` below the struct's first published layout.
+///
 /// # Safety
-/// `options` is NULL or valid for writing one `gmc_evaluator_options`.
+/// `options` is NULL or valid for writing `size` bytes.
 #[unsafe(no_mangle)]
 #[must_use]
-pub unsafe extern "C" fn gmc_evaluator_options_default(options: *mut gmc_evaluator_options) -> gmc_status {
+pub unsafe extern "C" fn gmc_evaluator_options_default_sized(
+    options: *mut gmc_evaluator_options,
+    size: usize,
+) -> gmc_status {
     // SAFETY: per the contract.
-    ffi_guard!({ unsafe { write_default(options, "options") } })
+    ffi_guard!({
+        unsafe {
+            write_sized(
+                options,
+                gmc_evaluator_options::default(),
+                size,
+                EVALUATOR_OPTIONS_MINIMUM_SIZE,
+                "options",
+            )
+        }
+    })
 }
 
 /// The built-in evaluator of `gripper` on `object` (docs/design.md, "The built-in evaluator"), with `options` (NULL = the
@@ -660,15 +679,32 @@ pub type gmc_demonstration_progress_fn =
 /// gripper's depth range (NaN) in 5 steps, surface points down to 5 mm apart, searched until
 /// the surface is exhausted.
 ///
+/// `size` is the caller's `sizeof(gmc_demonstration_options)`: only that many bytes are written and
+/// `struct_size` is set to them (the fields a newer library has and the caller's header lacks
+/// are left out). Call it through the header's `gmc_demonstration_options_default`, which passes the size.
+/// Fails with `GMC_STATUS_NULL_POINTER` for a NULL `options`, and with
+/// `GMC_STATUS_INVALID_ARGUMENT` for a `size` below the struct's first published layout.
+///
 /// # Safety
-/// `options` is NULL or valid for writing one `gmc_demonstration_options`.
+/// `options` is NULL or valid for writing `size` bytes.
 #[unsafe(no_mangle)]
 #[must_use]
-pub unsafe extern "C" fn gmc_demonstration_options_default(
+pub unsafe extern "C" fn gmc_demonstration_options_default_sized(
     options: *mut gmc_demonstration_options,
+    size: usize,
 ) -> gmc_status {
     // SAFETY: per the contract.
-    ffi_guard!({ unsafe { write_default(options, "options") } })
+    ffi_guard!({
+        unsafe {
+            write_sized(
+                options,
+                gmc_demonstration_options::default(),
+                size,
+                DEMONSTRATION_OPTIONS_MINIMUM_SIZE,
+                "options",
+            )
+        }
+    })
 }
 
 /// Makes demonstrations as the paper does in simulation: from surface points of `object`,

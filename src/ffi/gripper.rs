@@ -7,8 +7,8 @@ use super::error::FfiError;
 use super::gmc_status;
 use super::object::write_mesh;
 use super::pointer::{
-    Output, first_layout_size, item_at, read_options, read_path, read_slice, read_str, write_default,
-    write_items, write_str,
+    Output, first_layout_size, item_at, read_options, read_path, read_slice, read_str, write_items,
+    write_sized, write_str,
 };
 use super::pose::gmc_pose;
 use super::shared::SharedHandle;
@@ -268,13 +268,32 @@ unsafe fn inline_spec(options: &gmc_gripper_options) -> Result<Option<GraspSpec>
 /// Fills `options` with the defaults: no search paths, no spec (the inferred one), approach
 /// axis +z and an identity frame origin for an inline spec, and `struct_size`.
 ///
+/// `size` is the caller's `sizeof(gmc_gripper_options)`: only that many bytes are written and
+/// `struct_size` is set to them (the fields a newer library has and the caller's header lacks
+/// are left out). Call it through the header's `gmc_gripper_options_default`, which passes the size.
+/// Fails with `GMC_STATUS_NULL_POINTER` for a NULL `options`, and with
+/// `GMC_STATUS_INVALID_ARGUMENT` for a `size` below the struct's first published layout.
+///
 /// # Safety
-/// `options` is NULL or valid for writing one `gmc_gripper_options`.
+/// `options` is NULL or valid for writing `size` bytes.
 #[unsafe(no_mangle)]
 #[must_use]
-pub unsafe extern "C" fn gmc_gripper_options_default(options: *mut gmc_gripper_options) -> gmc_status {
+pub unsafe extern "C" fn gmc_gripper_options_default_sized(
+    options: *mut gmc_gripper_options,
+    size: usize,
+) -> gmc_status {
     // SAFETY: per the contract.
-    ffi_guard!({ unsafe { write_default(options, "options") } })
+    ffi_guard!({
+        unsafe {
+            write_sized(
+                options,
+                gmc_gripper_options::default(),
+                size,
+                GRIPPER_OPTIONS_MINIMUM_SIZE,
+                "options",
+            )
+        }
+    })
 }
 
 /// Loads a gripper from the URDF file `path` with `options` (NULL = the defaults).

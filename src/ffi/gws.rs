@@ -4,7 +4,7 @@ use nalgebra::Vector3;
 
 use super::error::FfiError;
 use super::gmc_status;
-use super::pointer::{Output, first_layout_size, read_sized, read_slice, write_default};
+use super::pointer::{Output, first_layout_size, read_sized, read_slice, write_sized};
 use crate::quality::{self, Contact, GwsError, GwsMethod, GwsParams, GwsResult};
 
 /// A contact: a point on the object and the unit normal there pointing INTO the object (the
@@ -173,13 +173,32 @@ pub(crate) unsafe fn read_gws_params(
 /// Fills `params` with the defaults: μ = 0.5, 8 cone edges, torque reference at the origin,
 /// ρ = 1, no torsional friction, the fast method, and `struct_size`.
 ///
+/// `size` is the caller's `sizeof(gmc_gws_params)`: only that many bytes are written and
+/// `struct_size` is set to them (the fields a newer library has and the caller's header lacks
+/// are left out). Call it through the header's `gmc_gws_params_default`, which passes the size.
+/// Fails with `GMC_STATUS_NULL_POINTER` for a NULL `params`, and with
+/// `GMC_STATUS_INVALID_ARGUMENT` for a `size` below the struct's first published layout.
+///
 /// # Safety
-/// `params` is NULL or valid for writing one `gmc_gws_params`.
+/// `params` is NULL or valid for writing `size` bytes.
 #[unsafe(no_mangle)]
 #[must_use]
-pub unsafe extern "C" fn gmc_gws_params_default(params: *mut gmc_gws_params) -> gmc_status {
+pub unsafe extern "C" fn gmc_gws_params_default_sized(
+    params: *mut gmc_gws_params,
+    size: usize,
+) -> gmc_status {
     // SAFETY: per the contract.
-    ffi_guard!({ unsafe { write_default(params, "params") } })
+    ffi_guard!({
+        unsafe {
+            write_sized(
+                params,
+                gmc_gws_params::default(),
+                size,
+                GWS_PARAMS_MINIMUM_SIZE,
+                "params",
+            )
+        }
+    })
 }
 
 /// The Grasp Wrench Space quality of `count` contacts (docs/design.md, "Grasp quality"; the

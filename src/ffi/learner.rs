@@ -11,7 +11,7 @@ use super::error::FfiError;
 use super::evaluator::{evaluate_error, gmc_evaluator};
 use super::gmc_status;
 use super::handle::{self, Exclusive};
-use super::pointer::{Output, first_layout_size, read_options, read_slice, write_default, write_items};
+use super::pointer::{Output, first_layout_size, read_options, read_slice, write_items, write_sized};
 use super::pose::{gmc_pose, read_pose};
 use super::sampler::{GMC_ALGORITHM_KAMELEON, GMC_ALGORITHM_RANDOM_WALK, unknown_algorithm};
 use super::shared::SharedHandle;
@@ -370,28 +370,62 @@ fn c_learner_options(options: &LearnerOptions) -> gmc_learner_options {
 /// Fills `*out` with the paper's learner (the defaults of `gmc_learner_options`),
 /// `struct_size` included.
 ///
+/// `size` is the caller's `sizeof(gmc_learner_options)`: only that many bytes are written and
+/// `struct_size` is set to them (the fields a newer library has and the caller's header lacks
+/// are left out). Call it through the header's `gmc_learner_options_default`, which passes the size.
+/// Fails with `GMC_STATUS_NULL_POINTER` for a NULL `out`, and with
+/// `GMC_STATUS_INVALID_ARGUMENT` for a `size` below the struct's first published layout.
+///
 /// # Safety
-/// `out` is NULL or valid for writing one `gmc_learner_options`.
+/// `out` is NULL or valid for writing `size` bytes.
 #[unsafe(no_mangle)]
 #[must_use]
-pub unsafe extern "C" fn gmc_learner_options_default(out: *mut gmc_learner_options) -> gmc_status {
+pub unsafe extern "C" fn gmc_learner_options_default_sized(
+    out: *mut gmc_learner_options,
+    size: usize,
+) -> gmc_status {
     // SAFETY: per the contract.
-    ffi_guard!({ unsafe { write_default(out, "out") } })
+    ffi_guard!({
+        unsafe {
+            write_sized(
+                out,
+                gmc_learner_options::default(),
+                size,
+                OPTIONS_MINIMUM_SIZE,
+                "out",
+            )
+        }
+    })
 }
 
 /// Fills `*out` with graspmc's default learner (see `gmc_learner_options`; the Rust API's
 /// `LearnerOptions::default`), `struct_size` included.
 ///
+/// `size` is the caller's `sizeof(gmc_learner_options)`: only that many bytes are written and
+/// `struct_size` is set to them (the fields a newer library has and the caller's header lacks
+/// are left out). Call it through the header's `gmc_learner_options_graspmc`, which passes the size.
+/// Fails with `GMC_STATUS_NULL_POINTER` for a NULL `out`, and with
+/// `GMC_STATUS_INVALID_ARGUMENT` for a `size` below the struct's first published layout.
+///
 /// # Safety
-/// `out` is NULL or valid for writing one `gmc_learner_options`.
+/// `out` is NULL or valid for writing `size` bytes.
 #[unsafe(no_mangle)]
 #[must_use]
-pub unsafe extern "C" fn gmc_learner_options_graspmc(out: *mut gmc_learner_options) -> gmc_status {
+pub unsafe extern "C" fn gmc_learner_options_graspmc_sized(
+    out: *mut gmc_learner_options,
+    size: usize,
+) -> gmc_status {
+    // SAFETY: per the contract.
     ffi_guard!({
-        let out = Output::new(out, "out")?;
-        // SAFETY: per the contract.
-        unsafe { out.write(c_learner_options(&LearnerOptions::default())) };
-        Ok(())
+        unsafe {
+            write_sized(
+                out,
+                c_learner_options(&LearnerOptions::default()),
+                size,
+                OPTIONS_MINIMUM_SIZE,
+                "out",
+            )
+        }
     })
 }
 

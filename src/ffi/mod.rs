@@ -50,10 +50,10 @@ pub use error::{gmc_last_error_length, gmc_last_error_message};
 pub use evaluator::{
     GMC_CALLBACK_BUFFER_TOO_SMALL, GMC_GRASP_COLLISION, GMC_GRASP_NO_CONTACT, GMC_GRASP_NO_FORCE_CLOSURE,
     GMC_GRASP_VALID, gmc_contact_callback, gmc_contact_query, gmc_contact_result, gmc_demonstrate,
-    gmc_demonstration, gmc_demonstration_options, gmc_demonstration_options_default, gmc_evaluator,
+    gmc_demonstration, gmc_demonstration_options, gmc_demonstration_options_default_sized, gmc_evaluator,
     gmc_evaluator_evaluate, gmc_evaluator_free, gmc_evaluator_new_builtin,
     gmc_evaluator_new_contact_callback, gmc_evaluator_new_quality_callback, gmc_evaluator_options,
-    gmc_evaluator_options_default, gmc_grasp_result, gmc_quality_callback,
+    gmc_evaluator_options_default_sized, gmc_grasp_result, gmc_quality_callback,
 };
 pub use gripper::{
     GMC_JOINT_CONTINUOUS, GMC_JOINT_FIXED, GMC_JOINT_PRISMATIC, GMC_JOINT_REVOLUTE, GMC_SHAPE_BOX,
@@ -61,21 +61,21 @@ pub use gripper::{
     gmc_collision_shape, gmc_gripper, gmc_gripper_collision_mesh, gmc_gripper_counts, gmc_gripper_free,
     gmc_gripper_joint, gmc_gripper_joint_frame, gmc_gripper_joint_name, gmc_gripper_link_collisions,
     gmc_gripper_link_name, gmc_gripper_load_urdf, gmc_gripper_new_bundled, gmc_gripper_options,
-    gmc_gripper_options_default, gmc_joint_frame, gmc_joint_info,
+    gmc_gripper_options_default_sized, gmc_joint_frame, gmc_joint_info,
 };
 pub use gws::{
     GMC_GWS_MAX_WRENCHES, GMC_GWS_METHOD_FAST, GMC_GWS_METHOD_HULL, gmc_contact, gmc_gws_evaluate,
-    gmc_gws_params, gmc_gws_params_default, gmc_gws_result,
+    gmc_gws_params, gmc_gws_params_default_sized, gmc_gws_result,
 };
 pub use learner::{
     GMC_BIAS_IMPARTIAL, GMC_BIAS_STRONG, GMC_BIAS_WEAK, gmc_chain_sample, gmc_found_grasp, gmc_learned_grasp,
     gmc_learner, gmc_learner_chain, gmc_learner_found_grasps, gmc_learner_free, gmc_learner_grasps,
-    gmc_learner_new, gmc_learner_options, gmc_learner_options_default, gmc_learner_progress,
+    gmc_learner_new, gmc_learner_options, gmc_learner_options_default_sized, gmc_learner_progress,
     gmc_learner_progress_fn, gmc_learner_run, gmc_learner_statistics, gmc_learner_stats,
 };
 pub use object::{
     gmc_object, gmc_object_free, gmc_object_from_triangles, gmc_object_info, gmc_object_load_mesh,
-    gmc_object_mesh, gmc_object_new_bundled, gmc_object_options, gmc_object_options_default,
+    gmc_object_mesh, gmc_object_new_bundled, gmc_object_options, gmc_object_options_default_sized,
     gmc_object_properties, gmc_object_warning,
 };
 pub use pose::{
@@ -84,7 +84,7 @@ pub use pose::{
 };
 pub use sampler::{
     GMC_ALGORITHM_KAMELEON, GMC_ALGORITHM_RANDOM_WALK, gmc_log_density, gmc_sampler, gmc_sampler_free,
-    gmc_sampler_new_euclidean, gmc_sampler_options, gmc_sampler_options_default, gmc_sampler_run,
+    gmc_sampler_new_euclidean, gmc_sampler_options, gmc_sampler_options_default_sized, gmc_sampler_run,
     gmc_sampler_stats,
 };
 pub use status::{gmc_status, gmc_status_str};

@@ -7,7 +7,7 @@ use super::error::FfiError;
 use super::gmc_status;
 use super::pointer::{
     Output, OutputArray, first_layout_size, item_at, read_options, read_path, read_slice, read_str,
-    write_default, write_str,
+    write_sized, write_str,
 };
 use super::shared::SharedHandle;
 use crate::geometry::{MeshErrorKind, TriangleMesh};
@@ -98,13 +98,32 @@ fn object_error(error: ObjectError, from_arrays: bool) -> FfiError {
 
 /// Fills `options` with the defaults (metres) and `struct_size`.
 ///
+/// `size` is the caller's `sizeof(gmc_object_options)`: only that many bytes are written and
+/// `struct_size` is set to them (the fields a newer library has and the caller's header lacks
+/// are left out). Call it through the header's `gmc_object_options_default`, which passes the size.
+/// Fails with `GMC_STATUS_NULL_POINTER` for a NULL `options`, and with
+/// `GMC_STATUS_INVALID_ARGUMENT` for a `size` below the struct's first published layout.
+///
 /// # Safety
-/// `options` is NULL or valid for writing one `gmc_object_options`.
+/// `options` is NULL or valid for writing `size` bytes.
 #[unsafe(no_mangle)]
 #[must_use]
-pub unsafe extern "C" fn gmc_object_options_default(options: *mut gmc_object_options) -> gmc_status {
+pub unsafe extern "C" fn gmc_object_options_default_sized(
+    options: *mut gmc_object_options,
+    size: usize,
+) -> gmc_status {
     // SAFETY: per the contract.
-    ffi_guard!({ unsafe { write_default(options, "options") } })
+    ffi_guard!({
+        unsafe {
+            write_sized(
+                options,
+                gmc_object_options::default(),
+                size,
+                OBJECT_OPTIONS_MINIMUM_SIZE,
+                "options",
+            )
+        }
+    })
 }
 
 /// Loads an object from a mesh file: STL (ASCII or binary), OBJ (`v x y z r g b` lines and a

@@ -311,14 +311,45 @@ pub(crate) unsafe fn read_sized<T: Copy>(
     Ok(value)
 }
 
-/// Writes `T::default()` through a caller's pointer: the body of every `*_default` function.
+/// Writes the prefix of `value` that fits a caller's struct of `size` bytes (its header's
+/// `sizeof`, which the header's `_default` wrappers pass), with `struct_size` set to what was
+/// written: the body of every `*_default_sized` function. Nothing beyond `size` is touched, so a
+/// program built against an older, smaller header keeps its stack; sizes below `minimum` (the
+/// first published layout) are refused.
 ///
 /// # Safety
-/// `pointer` is NULL or valid for writing one `T`.
-pub(crate) unsafe fn write_default<T: Default>(pointer: *mut T, argument: &str) -> Result<(), FfiError> {
-    let out = Output::new(pointer, argument)?;
-    // SAFETY: per the caller's contract.
-    unsafe { out.write(T::default()) };
+/// `pointer` is NULL or valid for writing `size` bytes; `T` starts with a `u32` struct_size.
+pub(crate) unsafe fn write_sized<T: Copy>(
+    pointer: *mut T,
+    value: T,
+    size: usize,
+    minimum: usize,
+    argument: &str,
+) -> Result<(), FfiError> {
+    if pointer.is_null() {
+        return Err(FfiError::null_pointer(argument));
+    }
+    if size < minimum {
+        return Err(FfiError::invalid_argument(
+            "size",
+            format!(
+                "{size} is smaller than the smallest known layout of `{argument}` ({minimum} bytes); pass the \
+                 sizeof of the struct (the header's _default() function does)"
+            ),
+        ));
+    }
+    let written = size.min(std::mem::size_of::<T>());
+    // SAFETY: the caller's struct has `size >= written` writable bytes and `value` holds
+    // `written`; every such struct starts with its uint32_t struct_size, and `written` is a
+    // struct's size, which fits one.
+    unsafe {
+        std::ptr::copy_nonoverlapping(
+            std::ptr::from_ref(&value).cast::<u8>(),
+            pointer.cast::<u8>(),
+            written,
+        );
+        pointer.cast::<u32>().write_unaligned(written as u32);
+    }
     Ok(())
 }
 

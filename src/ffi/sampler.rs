@@ -10,7 +10,7 @@ use super::callback::{CallbackFailed, CallbackLogDensity, Finalizer, LogDensityF
 use super::error::FfiError;
 use super::gmc_status;
 use super::handle::{self, Exclusive};
-use super::pointer::{Output, first_layout_size, read_options, read_sized, read_slice, write_default};
+use super::pointer::{Output, first_layout_size, read_options, read_sized, read_slice, write_sized};
 use super::sized_output::SizedOutput;
 use crate::kernel::{GaussianKernel, Kernel};
 use crate::sampler::{
@@ -190,15 +190,32 @@ impl Default for gmc_sampler_options {
 
 /// Fills `*out` with the defaults (see `gmc_sampler_options`), `struct_size` included.
 ///
-/// Returns `GMC_STATUS_NULL_POINTER` for a NULL `out`.
+/// `size` is the caller's `sizeof(gmc_sampler_options)`: only that many bytes are written and
+/// `struct_size` is set to them (the fields a newer library has and the caller's header lacks
+/// are left out). Call it through the header's `gmc_sampler_options_default`, which passes the size.
+/// Fails with `GMC_STATUS_NULL_POINTER` for a NULL `out`, and with
+/// `GMC_STATUS_INVALID_ARGUMENT` for a `size` below the struct's first published layout.
 ///
 /// # Safety
-/// `out` is NULL or valid for writing one `gmc_sampler_options`.
+/// `out` is NULL or valid for writing `size` bytes.
 #[unsafe(no_mangle)]
 #[must_use]
-pub unsafe extern "C" fn gmc_sampler_options_default(out: *mut gmc_sampler_options) -> gmc_status {
+pub unsafe extern "C" fn gmc_sampler_options_default_sized(
+    out: *mut gmc_sampler_options,
+    size: usize,
+) -> gmc_status {
     // SAFETY: per the contract.
-    ffi_guard!({ unsafe { write_default(out, "out") } })
+    ffi_guard!({
+        unsafe {
+            write_sized(
+                out,
+                gmc_sampler_options::default(),
+                size,
+                OPTIONS_MINIMUM_SIZE,
+                "out",
+            )
+        }
+    })
 }
 
 /// Creates a chain over R^`dim` at `start` targeting the log density `target`; `options` may be

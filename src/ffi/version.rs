@@ -5,11 +5,11 @@ use std::ffi::c_char;
 /// Major version of the library the header belongs to.
 pub const GMC_VERSION_MAJOR: u32 = 0;
 /// Minor version of the library the header belongs to; before 1.0 a new minor breaks the ABI.
-pub const GMC_VERSION_MINOR: u32 = 1;
+pub const GMC_VERSION_MINOR: u32 = 2;
 /// Patch version of the library the header belongs to.
 pub const GMC_VERSION_PATCH: u32 = 0;
 /// The ABI revision of the header; it changes on every incompatible change of the C ABI.
-pub const GMC_ABI_VERSION: u32 = 1;
+pub const GMC_ABI_VERSION: u32 = 2;
 
 /// The version of the loaded library, `"MAJOR.MINOR.PATCH"`, a static string (do not free).
 ///
