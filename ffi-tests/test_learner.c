@@ -459,6 +459,14 @@ static void graspmc_default_learner(void) {
   plain.exploration_position_step = -1.0;
   CHECK_STATUS(gmc_learner_new(evaluator, demos, 4, &plain, &refused), GMC_STATUS_INVALID_ARGUMENT,
                "options.exploration_position_step");
+  plain = options;
+  plain.exploration_candidates = 0;
+  CHECK_STATUS(gmc_learner_new(evaluator, demos, 4, &plain, &refused), GMC_STATUS_INVALID_ARGUMENT,
+               "options.exploration_candidates");
+  plain = options;
+  plain.exploration_relative_probability = 1.5;
+  CHECK_STATUS(gmc_learner_new(evaluator, demos, 4, &plain, &refused), GMC_STATUS_INVALID_ARGUMENT,
+               "options.exploration_relative_probability");
   CHECK(refused == NULL);
   gmc_evaluator_free(evaluator);
 }

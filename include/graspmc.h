@@ -1127,6 +1127,18 @@ typedef struct gmc_learner_options {
    * least 1; default 16).
    */
   size_t exploration_tournament;
+  /**
+   * Candidates drawn for each exploration evaluation: the first that is neither a known
+   * valid grasp's neighbour nor a failed evaluation's is evaluated, else the last (at
+   * least 1; default 4).
+   */
+  size_t exploration_candidates;
+  /**
+   * The probability (in [0, 1]) that an exploration candidate is a relative move, its parent
+   * moved as a known valid grasp lies from a neighbour of it, rather than a random-walk step
+   * (default 0.5).
+   */
+  double exploration_relative_probability;
 } gmc_learner_options;
 
 /**

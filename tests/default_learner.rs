@@ -270,6 +270,20 @@ fn bad_exploration_options_are_refused_by_name() {
             },
             "exploration_neighbour_angle",
         ),
+        (
+            ExplorationOptions {
+                candidates: 0,
+                ..LearnerOptions::default().exploration
+            },
+            "exploration_candidates",
+        ),
+        (
+            ExplorationOptions {
+                relative_probability: 1.5,
+                ..LearnerOptions::default().exploration
+            },
+            "exploration_relative_probability",
+        ),
     ] {
         let options = LearnerOptions {
             exploration: options,

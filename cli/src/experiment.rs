@@ -111,6 +111,9 @@ pub struct ExperimentArgs {
     /// <out>/reference-<object>.csv and reused while its settings hold)
     #[arg(long, default_value_t = 10_000, value_parser = clap::value_parser!(u64).range(1..))]
     reference_points: u64,
+    /// Methods of the budget study to run [default: all of them]
+    #[arg(long, value_enum, value_delimiter = ',', requires = "budget")]
+    methods: Option<Vec<budget::Method>>,
 }
 
 /// A study that `--preset` names.

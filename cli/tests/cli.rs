@@ -887,6 +887,32 @@ fn experiment_budget_holds_every_method_to_the_budget() {
     let again = study();
     assert!(again.contains("reused"), "{again}");
     assert_eq!(std::fs::read(out.join("budget-runs.csv")).unwrap(), written);
+    // Some methods only, in any order: the same runs as in the whole study.
+    graspmc_ok(&[
+        "experiment",
+        "--budget",
+        "1500",
+        "--seeds",
+        "2",
+        "--reference-points",
+        "300",
+        "--objects",
+        "pitcher",
+        "--demo-count",
+        "3",
+        "--methods",
+        "default,random_walk",
+        "--out",
+        path_arg(&out),
+    ]);
+    let (_, some) = read_csv(&out.join("budget-runs.csv"));
+    let expected: Vec<Vec<String>> = runs
+        .iter()
+        .filter(|run| ["random_walk", "default"].contains(&run[column(&header, "method")].as_str()))
+        .cloned()
+        .collect();
+    assert_eq!(some, expected);
+    assert_fails(&["experiment", "--methods", "default"], 2, "budget");
     assert_fails(&["experiment", "--budget", "0"], 2, "budget");
     assert_fails(
         &["experiment", "--budget", "10", "--preset", "paper"],

@@ -179,7 +179,8 @@ class Learner:
         """Options: algorithm ("kameleon", the paper's learner, when absent; "random_walk";
         "default", graspmc's default learner), chains, exploration_proposals,
         exploration_position_step, exploration_rotation_step, exploration_neighbour_distance,
-        exploration_neighbour_angle, exploration_tournament, bias, sketch_size, strong_valid, sketch_max_evaluations,
+        exploration_neighbour_angle, exploration_tournament, exploration_candidates,
+        exploration_relative_probability, bias, sketch_size, strong_valid, sketch_max_evaluations,
         sketch_seed, sketch_position_step, sketch_rotation_step, translation_weight,
         kernel_length_unit, kernel_width, burn_in, subsample_size, scale, learn_scale,
         position_noise, rotation_noise, walk_position_step, walk_rotation_step,

@@ -66,6 +66,11 @@ fn learner_options(options: Option<&Bound<'_, PyDict>>) -> PyResult<LearnerOptio
     )?;
     keywords.set("exploration_neighbour_angle", &mut exploration.neighbour_angle)?;
     keywords.set("exploration_tournament", &mut exploration.tournament)?;
+    keywords.set("exploration_candidates", &mut exploration.candidates)?;
+    keywords.set(
+        "exploration_relative_probability",
+        &mut exploration.relative_probability,
+    )?;
     if let Some(bias) = keywords.take::<String>("bias")? {
         settings.sketch.bias = *Bias::ALL.iter().find(|b| b.name() == bias).ok_or_else(|| {
             PyValueError::new_err(format!(
@@ -180,7 +185,8 @@ impl Learner {
     /// default learner, chains at every valid demonstration and an exploration beside them),
     /// chains ("best" or "each_valid_demonstration"), exploration_proposals (0: none),
     /// exploration_position_step, exploration_rotation_step, exploration_neighbour_distance,
-    /// exploration_neighbour_angle, exploration_tournament, bias ("impartial",
+    /// exploration_neighbour_angle, exploration_tournament, exploration_candidates,
+    /// exploration_relative_probability, bias ("impartial",
     /// "weak", "strong"), sketch_size, strong_valid, sketch_max_evaluations, sketch_seed,
     /// sketch_position_step, sketch_rotation_step, translation_weight, kernel_length_unit,
     /// kernel_width, burn_in, subsample_size, scale, learn_scale, position_noise,

@@ -393,6 +393,10 @@ def test_learner_refuses_bad_options_and_demonstrations(franka_on_pitcher, pitch
         graspmc.Learner(franka_on_pitcher, poses, algorithm="default", chains="all")
     with pytest.raises(graspmc.InvalidArgument, match="exploration_tournament"):
         graspmc.Learner(franka_on_pitcher, poses, algorithm="default", exploration_tournament=0)
+    with pytest.raises(graspmc.InvalidArgument, match="exploration_candidates"):
+        graspmc.Learner(franka_on_pitcher, poses, algorithm="default", exploration_candidates=0)
+    with pytest.raises(graspmc.InvalidArgument, match="exploration_relative_probability"):
+        graspmc.Learner(franka_on_pitcher, poses, algorithm="default", exploration_relative_probability=-0.1)
     with pytest.raises(TypeError, match="learner option `burn_in`"):
         graspmc.Learner(franka_on_pitcher, poses, burn_in="many")
     with pytest.raises(graspmc.GraspmcError, match="demonstration"):

@@ -301,6 +301,10 @@ impl GraspEvaluator for BuiltinEvaluator {
         Some(self.gripper.approach_reach())
     }
 
+    fn gripper(&self) -> Option<&Gripper> {
+        Some(&self.gripper)
+    }
+
     fn evaluate(&self, grasp: &Pose) -> Result<GraspEvaluation, EvaluateError> {
         if !grasp
             .position()

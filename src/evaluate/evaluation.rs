@@ -4,7 +4,7 @@ use std::fmt;
 
 use nalgebra::{Unit, Vector3};
 
-use crate::gripper::ApproachReach;
+use crate::gripper::{ApproachReach, Gripper};
 use crate::pose::Pose;
 use crate::quality::{Contact, GwsError};
 
@@ -121,6 +121,12 @@ pub trait GraspEvaluator: Send + Sync {
     /// How far the evaluator's open gripper reaches along its approach axis, when it knows its
     /// gripper; the demonstration search derives its depths from it.
     fn approach_reach(&self) -> Option<ApproachReach> {
+        None
+    }
+
+    /// The gripper the evaluator grasps with, when it knows it; the default learner's
+    /// exploration takes the gripper's symmetries from it.
+    fn gripper(&self) -> Option<&Gripper> {
         None
     }
 }

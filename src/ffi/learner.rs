@@ -126,6 +126,14 @@ pub struct gmc_learner_options {
     /// How many valid grasps are drawn for each parent choice, the least crowded taken (at
     /// least 1; default 16).
     pub exploration_tournament: usize,
+    /// Candidates drawn for each exploration evaluation: the first that is neither a known
+    /// valid grasp's neighbour nor a failed evaluation's is evaluated, else the last (at
+    /// least 1; default 4).
+    pub exploration_candidates: usize,
+    /// The probability (in [0, 1]) that an exploration candidate is a relative move, its parent
+    /// moved as a known valid grasp lies from a neighbour of it, rather than a random-walk step
+    /// (default 0.5).
+    pub exploration_relative_probability: f64,
 }
 
 /// Where a run is; passed to the progress callback of `gmc_learner_run` after every iteration.
@@ -364,6 +372,8 @@ fn c_learner_options(options: &LearnerOptions) -> gmc_learner_options {
         exploration_neighbour_distance: exploration.neighbour_distance,
         exploration_neighbour_angle: exploration.neighbour_angle,
         exploration_tournament: exploration.tournament,
+        exploration_candidates: exploration.candidates,
+        exploration_relative_probability: exploration.relative_probability,
     }
 }
 
@@ -932,6 +942,8 @@ unsafe fn learner_options(raw: &gmc_learner_options, count: usize) -> Result<Lea
             neighbour_distance: raw.exploration_neighbour_distance,
             neighbour_angle: raw.exploration_neighbour_angle,
             tournament: raw.exploration_tournament,
+            candidates: raw.exploration_candidates,
+            relative_probability: raw.exploration_relative_probability,
         },
         seed: raw.seed,
     })

@@ -20,6 +20,7 @@ use super::{
 };
 use crate::evaluate::{EvaluationCounts, EvaluationTally, GraspEvaluator};
 use crate::kernel::Kernel;
+use crate::measure::GraspSymmetry;
 use crate::pose::Pose;
 use crate::sampler::{
     ChainState, DartingParams, Iteration, KameleonParams, LocalAlgorithm, Phase, PoseSampler, Sampler,
@@ -237,7 +238,7 @@ impl Learner {
             (LocalAlgorithm::Kameleon { .. }, Some(sketch)) => (Some(sketch), false),
             (LocalAlgorithm::Kameleon { .. }, None) => (
                 Some(RoughSketch::build_with_progress(
-                    evaluator,
+                    Arc::clone(&evaluator),
                     demonstrations,
                     &options.sketch,
                     progress,
@@ -294,7 +295,17 @@ impl Learner {
             .map(|(pose, _)| *pose)
             .collect();
         let mut explorer = (options.exploration.proposals_per_iteration > 0)
-            .then(|| Explorer::new(options.exploration, seeds.random::<u64>(), &valid))
+            .then(|| {
+                let symmetry = evaluator
+                    .gripper()
+                    .map_or_else(GraspSymmetry::none, GraspSymmetry::of_gripper);
+                Explorer::new(
+                    options.exploration,
+                    seeds.random::<u64>(),
+                    &valid,
+                    symmetry.transforms().to_vec(),
+                )
+            })
             .transpose()?;
         let sketch_elapsed = sketch
             .as_ref()
@@ -389,8 +400,12 @@ impl Learner {
                 let new = self
                     .found
                     .record(&proposal.point, proposal.aux.quality, spent, phase);
-                if let (true, Some(explorer)) = (new, self.explorer.as_mut()) {
-                    explorer.add(proposal.point);
+                if let Some(explorer) = self.explorer.as_mut() {
+                    if new {
+                        explorer.add(proposal.point);
+                    } else if proposal.aux.quality <= 0.0 {
+                        explorer.add_failure(proposal.point);
+                    }
                 }
             }
             let sample = current_sample(&self.samplers[self.turn]);
@@ -443,6 +458,8 @@ impl Learner {
                 .record(&pose, state.aux.quality, spent, SearchPhase::Exploration)
             {
                 explorer.add(pose);
+            } else if state.aux.quality <= 0.0 {
+                explorer.add_failure(pose);
             }
         }
         Ok(())

@@ -35,16 +35,20 @@ use crate::scene::evaluator;
 use crate::seeds::derive_seed;
 
 /// A method of the budget study.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Method {
-    /// Random grasps near the surface: no learning.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Method {
+    /// Random grasps near the surface: no learning
+    #[value(name = "random_near_surface")]
     Random,
-    /// The random walk from the demonstrations.
+    /// The random walk from the demonstrations
+    #[value(name = "random_walk")]
     RandomWalk,
     /// Kameleon with darting, the paper's parameters (impartial sketch of 1,000, burn-in 100,
-    /// c = 0.05, ω = 0.7, P_check = 0.5).
+    /// c = 0.05, ω = 0.7, P_check = 0.5)
+    #[value(name = "kameleon_paper")]
     Kameleon,
-    /// graspmc's default learner (`LearnerOptions::default`).
+    /// graspmc's default learner (`LearnerOptions::default`)
+    #[value(name = "default")]
     Default,
 }
 
@@ -110,11 +114,17 @@ pub fn run(args: &ExperimentArgs, budget: u64) -> CliResult<()> {
     let gripper = args.gripper.load()?;
     let symmetry = GraspSymmetry::of_gripper(&gripper.gripper);
     let names: Vec<StudyObject> = study_objects(args);
+    // In the study's order whatever the order asked for; a method's seeds do not depend on
+    // which others run.
+    let methods: Vec<Method> = Method::ALL
+        .into_iter()
+        .filter(|method| args.methods.as_ref().is_none_or(|asked| asked.contains(method)))
+        .collect();
     println!(
         "budget study: {} object(s) × {} methods × {} seeds, {budget} evaluations a run \
          (everything counted), references of {} surface points, on {threads} thread(s)",
         names.len(),
-        Method::ALL.len(),
+        methods.len(),
         args.seeds,
         args.reference_points
     );
@@ -160,9 +170,9 @@ pub fn run(args: &ExperimentArgs, budget: u64) -> CliResult<()> {
     )?;
     let jobs: Vec<(usize, Method, u64)> = (0..objects.len())
         .flat_map(|object| {
-            Method::ALL
-                .into_iter()
-                .flat_map(move |method| (0..args.seeds).map(move |seed| (object, method, seed)))
+            methods
+                .iter()
+                .flat_map(move |&method| (0..args.seeds).map(move |seed| (object, method, seed)))
         })
         .collect();
     let bar = crate::progress::bar(jobs.len() as u64, "budget runs");
@@ -174,12 +184,13 @@ pub fn run(args: &ExperimentArgs, budget: u64) -> CliResult<()> {
     );
     bar.finish_and_clear();
     let runs = runs?;
-    let table = table(&objects, &runs, budget);
+    let table = table(&objects, &methods, &runs, budget);
     write_text(&args.out.join("budget.md"), &table)?;
     write_text(&args.out.join("budget-runs.csv"), &runs_csv(&objects, &runs))?;
     save(
         &CoverageCurves {
             objects: &objects,
+            methods: &methods,
             runs: &runs,
             budget,
         },
@@ -337,15 +348,15 @@ fn mean_sd(values: &[f64]) -> (f64, f64) {
     (mean, sd)
 }
 
-/// The table: per object and method, mean ± sd over the seeds.
-fn table(objects: &[BudgetObject], runs: &[BudgetRun], budget: u64) -> String {
+/// The table: per object and method of `methods`, mean ± sd over the seeds.
+fn table(objects: &[BudgetObject], methods: &[Method], runs: &[BudgetRun], budget: u64) -> String {
     let mut out = format!(
         "| object (reference grasps) | method | runs | coverage at {budget} | found grasps | paper's count | \
          darts accepted / from inside a region | regions visited (of demos) | spread of found (cm²) |\n\
          |---|---|---|---|---|---|---|---|---|\n"
     );
     for (index, object) in objects.iter().enumerate() {
-        for method in Method::ALL {
+        for &method in methods {
             let mine: Vec<&BudgetRun> = runs
                 .iter()
                 .filter(|r| r.object == index && r.method == method)
@@ -432,6 +443,7 @@ fn runs_csv(objects: &[BudgetObject], runs: &[BudgetRun]) -> String {
 /// Coverage against evaluations: a panel per object, the mean curve of each method.
 struct CoverageCurves<'a> {
     objects: &'a [BudgetObject],
+    methods: &'a [Method],
     runs: &'a [BudgetRun],
     budget: u64,
 }
@@ -445,9 +457,10 @@ impl Figure for CoverageCurves<'_> {
         root.fill(&WHITE).map_err(text)?;
         let panels = root.split_evenly((1, self.objects.len().max(1)));
         for (index, panel) in panels.iter().enumerate() {
-            let curves: Vec<(Method, Vec<(f64, f64)>)> = Method::ALL
-                .into_iter()
-                .map(|method| {
+            let curves: Vec<(Method, Vec<(f64, f64)>)> = self
+                .methods
+                .iter()
+                .map(|&method| {
                     let mine: Vec<&BudgetRun> = self
                         .runs
                         .iter()
