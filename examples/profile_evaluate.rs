@@ -4,11 +4,13 @@
 //! change:
 //!
 //!     valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*evaluate_all*' \
-//!         target/ci/examples/profile_evaluate <gripper | bundled> [repeats] [pose file]
+//!         target/ci/examples/profile_evaluate <gripper | bundled> [repeats] [pose file] [result file]
 //!
 //! Prints the verdict counts and, outside callgrind, the evaluations per second. With a pose
 //! file, the poses are read from it when it exists and written to it otherwise (one pose per
 //! line: position, then orientation w x y z), which spares callgrind the demonstration search.
+//! With a result file, each pose's verdict, ε and joint values are written to it, one pose per
+//! line, to compare two builds' results pose by pose (`diff`).
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -95,9 +97,23 @@ fn main() {
             poses
         }
     };
+    let result_file = arguments.next();
     let started = Instant::now();
     let counts = evaluate_all(&evaluator, &poses, repeats);
     let seconds = started.elapsed().as_secs_f64();
+    if let Some(path) = result_file {
+        let text: String = poses
+            .iter()
+            .map(|pose| {
+                let result = evaluator.evaluate(pose).expect("evaluation");
+                format!(
+                    "{:?} {:?} {:?}\n",
+                    result.status, result.quality, result.joint_values
+                )
+            })
+            .collect();
+        std::fs::write(path, text).expect("the result file writes");
+    }
     println!(
         "{name}: V/C/N/F {counts:?}, {:.0} evaluations/s",
         (repeats * poses.len()) as f64 / seconds

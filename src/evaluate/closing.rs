@@ -30,7 +30,7 @@ use parry3d_f64::query::{self, ShapeCastOptions};
 use parry3d_f64::shape::{SharedShape, SupportMap};
 
 use super::EvaluateError;
-use super::proximity::{self, geometry_error};
+use super::proximity::{self, PieceGap, geometry_error};
 use crate::geometry::{BoundingBox, HullSupport, WarmHullSupport, to_parry_pose, to_parry_vector};
 use crate::gripper::{Gripper, JointKind, PieceQuery, QueryShape, QueryShapes};
 use crate::object::GraspObject;
@@ -130,6 +130,40 @@ impl Mover {
         let local = 2.0 * gap / (speed_there + root.sqrt());
         overall.max(local)
     }
+
+    /// A bound on how far any of the mover's points travels while the finger closes by `span`
+    /// from a closure where its speed bound is `speed_there`: the smaller of what the bound over
+    /// the whole closure and the bound there (with the change of the velocities) allow.
+    fn travel(&self, speed_there: f64, span: f64) -> f64 {
+        (self.speed * span).min(speed_there * span + self.acceleration * span * span / 2.0)
+    }
+
+    /// A lower bound at closure `t` of a gap that `record` bounded from below earlier: it
+    /// shrinks by no more than the mover's points can travel in between.
+    fn gap_bound(&self, record: &GapRecord, t: f64) -> f64 {
+        record.gap - self.travel(record.speed_there, t - record.closure)
+    }
+}
+
+/// A lower bound of a closing shape's gap to one piece of what it may hit, from a measurement
+/// at an earlier closure of the finger.
+#[derive(Clone, Copy, Debug)]
+struct GapRecord {
+    /// The bound at that closure (metres).
+    gap: f64,
+    /// That closure.
+    closure: f64,
+    /// The mover's speed bound there ([`Mover::speed_at`]).
+    speed_there: f64,
+}
+
+impl GapRecord {
+    /// Nothing known.
+    const UNKNOWN: GapRecord = GapRecord {
+        gap: f64::NEG_INFINITY,
+        closure: 0.0,
+        speed_there: 0.0,
+    };
 }
 
 /// The pose (object frame) of each mover's shape given the links' poses (object frame).
@@ -320,20 +354,24 @@ fn box_distance(bounds: &BoundingBox, point: &Vector3<f64>) -> f64 {
 }
 
 /// A lower bound of the gap between a placed shape and the object, exact below `reach`;
-/// `nearest` as [`proximity::object_gap`] takes it.
+/// `pieces` as [`proximity::object_gap`] takes them (none measured when the shape's bounding
+/// sphere is farther than `reach` from the object's box).
 fn object_gap(
     shape: &QueryShape,
     pose: &Pose,
     object: &GraspObject,
     reach: f64,
-    nearest: &mut [u32],
+    pieces: &mut [PieceGap],
 ) -> Result<f64, EvaluateError> {
     let centre = pose.transform_point(&shape.sphere_center);
     let bound = box_distance(object.bounds(), &centre) - shape.sphere_radius;
     if bound >= reach {
+        for piece in pieces {
+            piece.measured = false;
+        }
         return Ok(bound);
     }
-    proximity::object_gap(shape, pose, object, reach, nearest)
+    proximity::object_gap(shape, pose, object, reach, pieces)
 }
 
 /// A lower bound of the gap between a placed shape and an obstacle, exact below `reach`.
@@ -404,6 +442,28 @@ fn gjk_support<'a>(
     }
 }
 
+/// What the measurements of a closing finger's shape left known of its gaps: to each convex
+/// piece of the object's nearest triangles, and to each obstacle.
+struct MoverMemory {
+    /// What the object gap query knows of each of the shape's pieces.
+    pieces: Vec<PieceGap>,
+    /// The lower bound last measured of each piece's gap to the object.
+    piece_records: Vec<GapRecord>,
+    /// The lower bound last measured of the gap to each obstacle.
+    obstacle_records: Vec<GapRecord>,
+}
+
+impl MoverMemory {
+    /// Nothing known of a shape of `pieces` convex pieces among `obstacles` obstacles.
+    fn new(pieces: usize, obstacles: usize) -> MoverMemory {
+        MoverMemory {
+            pieces: vec![PieceGap::UNKNOWN; pieces],
+            piece_records: vec![GapRecord::UNKNOWN; pieces],
+            obstacle_records: vec![GapRecord::UNKNOWN; obstacles],
+        }
+    }
+}
+
 /// What is known of a closing finger's shape: the closure up to which it cannot touch
 /// anything, and its gap at the current closure if that was measured there.
 #[derive(Clone, Copy, Debug)]
@@ -435,23 +495,43 @@ pub(crate) fn advancing_time_of_impact(
     // gap cut short never reads as a stop.
     let reach = |bound: f64| bound.max(2.0 * resolution.tolerance).min(resolution.reach);
     let mut poses = Vec::with_capacity(movers.len());
-    // The object triangle last found nearest to each piece of each mover.
-    let mut nearest_triangles: Vec<Vec<u32>> = movers
+    let mut memories: Vec<MoverMemory> = movers
         .iter()
-        .map(|mover| vec![u32::MAX; shapes.shapes()[mover.shape].pieces.len()])
+        .map(|mover| MoverMemory::new(shapes.shapes()[mover.shape].pieces.len(), obstacles.len()))
         .collect();
-    // Mover `index` measured at closure `t` (links `links`, shapes `poses`) up to `limit`.
+    // Mover `index` measured at closure `t` (links `links`, shapes `poses`) up to `limit`:
+    // the pieces and obstacles whose recorded bounds show they cannot be the nearest are
+    // skipped.
     let mut measure = |index: usize, t: f64, links: &[Pose], poses: &[Pose], limit: f64| {
         let mover = &movers[index];
         let shape = &shapes.shapes()[mover.shape];
         let pose = &poses[index];
-        let gap = object_gap(shape, pose, object, limit, &mut nearest_triangles[index])?;
+        let memory = &mut memories[index];
+        let speed_there = mover.speed_at(shape, links);
+        let record = |gap: f64| GapRecord {
+            gap,
+            closure: t,
+            speed_there,
+        };
+        for (piece, earlier) in memory.pieces.iter_mut().zip(&memory.piece_records) {
+            piece.lower_bound = mover.gap_bound(earlier, t);
+        }
+        let gap = object_gap(shape, pose, object, limit, &mut memory.pieces)?;
+        for (piece, earlier) in memory.pieces.iter().zip(memory.piece_records.iter_mut()) {
+            if piece.measured {
+                *earlier = record(piece.lower_bound);
+            }
+        }
         let mut nearest = (gap, Stop::Object);
-        for obstacle in obstacles.iter().filter(|o| plan.is_tested(mover.shape, o.index)) {
+        for (obstacle, earlier) in obstacles.iter().zip(memory.obstacle_records.iter_mut()) {
+            if !plan.is_tested(mover.shape, obstacle.index) || mover.gap_bound(earlier, t) >= nearest.0 {
+                continue;
+            }
             let obstacle_clearance = obstacle_gap(shape, pose, obstacle, reach(nearest.0))?;
+            *earlier = record(obstacle_clearance);
             nearest = nearest.min_by_gap((obstacle_clearance, Stop::Gripper));
         }
-        let advance = mover.safe_advance(nearest.0, mover.speed_at(shape, links));
+        let advance = mover.safe_advance(nearest.0, speed_there);
         Ok::<_, EvaluateError>(SafeUntil {
             closure: t + advance,
             measured: Some(nearest),

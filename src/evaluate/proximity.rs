@@ -7,7 +7,11 @@
 //! reach or swept by its motion): a node or triangle is skipped when its box misses the piece's
 //! box in the object frame or in the piece's own frame, so only the few triangles right at the
 //! piece reach the exact convex–triangle query, which stops as soon as the answer is known. A
-//! gap is found by walking the tree nearest node first, skipping what lies no nearer than the
+//! triangle is skipped as well when the piece lies wholly on one side of its plane, farther
+//! than the query needs (or, for a cast, reaching the plane too late or never): a pad over a
+//! finely meshed face is as far from the planes of all the triangles under it as from the
+//! nearest, and each needs only the piece's two support points along the normal. A gap is
+//! found by walking the tree nearest node first, skipping what lies no nearer than the
 //! smallest gap found so far (from the start, the gap to the triangle nearest at the caller's
 //! previous pose); a linear cast walks the tree in the order the moving box reaches its nodes
 //! and skips what it cannot reach before the first impact found; contact manifolds are
@@ -23,10 +27,10 @@ use parry3d_f64::query::details::NormalConstraints;
 use parry3d_f64::query::{
     self, ContactManifold, DefaultQueryDispatcher, PersistentQueryDispatcher, ShapeCastOptions,
 };
-use parry3d_f64::shape::{Shape, Triangle};
+use parry3d_f64::shape::{Shape, SupportMap, Triangle};
 
 use super::EvaluateError;
-use crate::geometry::{HullSupport, to_parry_pose, to_parry_vector};
+use crate::geometry::{HullSupport, WarmHullSupport, to_parry_pose, to_parry_vector};
 use crate::gripper::QueryShape;
 use crate::object::GraspObject;
 use crate::pose::Pose;
@@ -86,13 +90,54 @@ impl<'a> PlacedPiece<'a> {
         in_object_frame.max(box_distance(&self.local_box, &in_piece_frame))
     }
 
-    /// A lower bound of the distance from the box to `triangle` (object frame): the distance
-    /// of the triangle's box in the piece's frame.
-    fn triangle_gap(&self, triangle: &Triangle) -> f64 {
-        let corners =
-            [triangle.a, triangle.b, triangle.c].map(|corner| self.to_local.transform_point(corner));
-        box_distance(&self.local_box, &Aabb::from_points(corners))
+    /// The corners of `triangle` (object frame) in the piece's frame.
+    fn local_corners(&self, triangle: &Triangle) -> [Vector; 3] {
+        [triangle.a, triangle.b, triangle.c].map(|corner| self.to_local.transform_point(corner))
     }
+
+    /// A lower bound of the distance from the piece to `triangle` (object frame), `support`
+    /// being the piece's support map if it has one: the triangle's box in the piece's frame,
+    /// and then, when
+    /// that is below `limit`, the piece's distance to the triangle's plane if the piece lies
+    /// wholly on one side of it (a pad over a finely meshed face is as far from the plane of
+    /// every triangle under it as from the nearest one).
+    fn triangle_bound(&self, triangle: &Triangle, support: Option<&dyn SupportMap>, limit: f64) -> f64 {
+        let corners = self.local_corners(triangle);
+        let boxed = box_distance(&self.local_box, &Aabb::from_points(corners));
+        match support {
+            Some(support) if boxed < limit => plane_separation(&corners, self.local_box.center(), support)
+                .map_or(boxed, |(_, distance)| boxed.max(distance)),
+            _ => boxed,
+        }
+    }
+
+    /// The piece's support map: `climbing` (its vertex graph's, made for the query) when it
+    /// has one, else parry's, if the piece has one.
+    fn support_map<'b>(&'b self, climbing: &'b Option<WarmHullSupport<'_>>) -> Option<&'b dyn SupportMap> {
+        match climbing {
+            Some(support) => Some(support),
+            None => self.piece.as_support_map(),
+        }
+    }
+}
+
+/// When a convex shape (`support`, its support map; `centre`, a point of its box) lies wholly
+/// on one side of the plane of the triangle `corners` (in the shape's frame): the plane's unit
+/// normal towards the shape and the shape's distance to the plane; `None` when the plane cuts
+/// the shape (or, the shape being on the other side of it from `centre`, that is not seen), or
+/// when the triangle is degenerate. One support point tells: on the side of `centre`.
+fn plane_separation(
+    corners: &[Vector; 3],
+    centre: Vector,
+    support: &dyn SupportMap,
+) -> Option<(Vector, f64)> {
+    let [a, b, c] = *corners;
+    let mut normal = (b - a).cross(c - a).try_normalize()?;
+    if normal.dot(centre - a) < 0.0 {
+        normal = -normal;
+    }
+    let distance = normal.dot(support.local_support_point(-normal) - a);
+    (distance >= 0.0).then_some((normal, distance))
 }
 
 /// The distance between two boxes (0 when they meet).
@@ -100,18 +145,22 @@ fn box_distance(a: &Aabb, b: &Aabb) -> f64 {
     (a.mins - b.maxs).max(b.mins - a.maxs).max(Vector::ZERO).length()
 }
 
-/// The object's triangles (index and triangle) within `margin` of the piece's box, as far as
-/// the box tests of the object's bounding-volume tree and of each triangle tell.
+/// The object's triangles (index and triangle) within `margin` of the piece, as far as the
+/// box tests of the object's bounding-volume tree and each triangle's box and plane tests
+/// tell.
 fn candidates<'a>(
     object: &'a GraspObject,
     piece: &'a PlacedPiece,
     margin: f64,
 ) -> impl Iterator<Item = (u32, Triangle)> + 'a {
     let mesh = object.trimesh();
+    let climbing = piece.support.map(HullSupport::warm);
     mesh.bvh()
         .leaves(move |node| piece.box_gap(&node.aabb(), margin) <= margin)
         .map(|index| (index, mesh.triangle(index)))
-        .filter(move |(_, triangle)| piece.triangle_gap(triangle) <= margin)
+        .filter(move |(_, triangle)| {
+            piece.triangle_bound(triangle, piece.support_map(&climbing), margin) <= margin
+        })
 }
 
 /// Each convex piece of `shape` placed at `pose` (object frame), with its local box.
@@ -159,18 +208,44 @@ pub(crate) fn intersects_object(
     Ok(false)
 }
 
+/// What a gap query of one convex piece of a shape starts from and leaves behind.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PieceGap {
+    /// The object triangle last found nearest to the piece, `u32::MAX` when none (a shape's
+    /// successive poses while a finger closes keep the same triangles near).
+    pub nearest: u32,
+    /// A lower bound of the piece's gap at the queried pose.
+    pub lower_bound: f64,
+    /// Whether the last query measured the piece; one whose lower bound was no smaller than
+    /// the shape's gap is skipped and keeps its bound.
+    pub measured: bool,
+}
+
+impl PieceGap {
+    /// A piece of which nothing is known yet.
+    pub(crate) const UNKNOWN: PieceGap = PieceGap {
+        nearest: u32::MAX,
+        lower_bound: f64::NEG_INFINITY,
+        measured: false,
+    };
+}
+
 /// The gap between `shape` at `pose` and the object's surface when it is below `reach`, else
 /// `reach` (0 when they touch or overlap).
 ///
-/// `nearest[i]` is the object triangle last found nearest to piece `i` (a shape's successive
-/// poses while a finger closes keep the same triangles near), `u32::MAX` when none: its gap
-/// bounds the tree walk from the start, and the triangle found nearest is written back.
+/// `pieces[i]` is what is known of piece `i` at this pose: the triangle last found nearest to
+/// it, whose gap bounds the tree walk from the start, and a lower bound of its gap (raised
+/// here by its bounding sphere's distance to the object's box). The piece of the smallest
+/// bound is measured first, then the others in turn, each skipped when its bound is no smaller
+/// than the smallest gap found so far: it cannot be the nearest. A measured piece gets its gap
+/// as its bound (or the bound of its walk when it found nothing nearer) and the triangle found
+/// nearest.
 pub(crate) fn object_gap(
     shape: &QueryShape,
     pose: &Pose,
     object: &GraspObject,
     reach: f64,
-    nearest: &mut [u32],
+    pieces: &mut [PieceGap],
 ) -> Result<f64, EvaluateError> {
     if shape.pieces.is_empty() {
         let contact = query::contact(
@@ -183,15 +258,42 @@ pub(crate) fn object_gap(
         .map_err(geometry_error)?;
         return Ok(contact.map_or(reach, |contact| contact.dist.clamp(0.0, reach)));
     }
+    let placed = to_parry_pose(pose);
+    let bounds = object.bounds();
+    let object_box = Aabb::new(to_parry_vector(&bounds.min), to_parry_vector(&bounds.max));
+    let queries = shape.pieces.iter().zip(&shape.piece_queries);
+    for (((piece_pose, _), query), known) in queries.zip(pieces.iter_mut()) {
+        let centre = (placed * *piece_pose).transform_point(query.sphere_center);
+        let sphere_gap = box_distance(&object_box, &Aabb::new(centre, centre)) - query.sphere_radius;
+        known.lower_bound = known.lower_bound.max(sphere_gap);
+        known.measured = false;
+    }
+    let first = (0..pieces.len())
+        .min_by(|&a, &b| pieces[a].lower_bound.total_cmp(&pieces[b].lower_bound))
+        .unwrap_or(0);
     let mut gap = reach;
     let failure = std::cell::Cell::new(None);
     let mesh = object.trimesh();
-    for (piece, nearest) in placed_pieces(shape, pose).zip(nearest.iter_mut()) {
+    for index in std::iter::once(first).chain((0..pieces.len()).filter(|&index| index != first)) {
+        let known = &mut pieces[index];
+        if known.lower_bound >= gap {
+            continue;
+        }
+        let ((piece_pose, piece), query) = (&shape.pieces[index], &shape.piece_queries[index]);
+        let piece = PlacedPiece::new(
+            piece.as_ref(),
+            query.support.as_deref(),
+            placed * *piece_pose,
+            query.local_box,
+        );
         let climbing = piece.support.map(HullSupport::warm);
+        // The bounds climb on their own, leaving the exact queries' walks as they were.
+        let bounding = piece.support.map(HullSupport::warm);
+        let support = piece.support_map(&bounding);
         // The gap to triangle `index` when it is below `best`.
         let triangle_gap = |index: u32, best: f64| {
             let triangle = mesh.triangle(index);
-            if piece.triangle_gap(&triangle) >= best {
+            if piece.triangle_bound(&triangle, support, best) >= best {
                 return None;
             }
             let contact = match &climbing {
@@ -214,8 +316,8 @@ pub(crate) fn object_gap(
         // The last nearest triangle's gap bounds the walk; the tree's nodes nearest the piece
         // come first, and a node or triangle no nearer than the smallest gap found so far is
         // skipped.
-        let hinted = (*nearest != u32::MAX)
-            .then(|| triangle_gap(*nearest, gap))
+        let hinted = (known.nearest != u32::MAX)
+            .then(|| triangle_gap(known.nearest, gap))
             .flatten()
             .filter(|&hinted| hinted < gap);
         let bound = hinted.unwrap_or(gap);
@@ -227,10 +329,13 @@ pub(crate) fn object_gap(
         if let Some(error) = failure.take() {
             return Err(error);
         }
+        known.measured = true;
+        known.lower_bound = known.lower_bound.max(bound);
         match (walked, hinted) {
-            (Some((index, nearer)), _) => {
+            (Some((triangle, nearer)), _) => {
                 gap = nearer;
-                *nearest = index;
+                known.nearest = triangle;
+                known.lower_bound = nearer;
             }
             (None, Some(hinted)) => gap = hinted,
             (None, None) => {}
@@ -288,10 +393,14 @@ pub(crate) fn object_impact(
     for piece in placed_pieces(shape, start) {
         let local_travel = piece.to_local.rotation * velocity;
         let climbing = piece.support.map(HullSupport::warm);
+        // The bounds climb on their own, leaving the exact queries' walks as they were.
+        let bounding = piece.support.map(HullSupport::warm);
+        let support = piece.support_map(&bounding);
         // The tree's nodes in the order the moving box reaches them (the time it first meets a
         // node's box, in the object frame and in the piece's, is a lower bound of the times of
         // impact inside it): a node or triangle the box cannot reach before the first impact
-        // found is skipped.
+        // found is skipped, as is a triangle whose plane the piece, wholly on one side of it,
+        // reaches no earlier or never.
         let entry = |world: &Aabb, best: f64| {
             let Some(in_object_frame) =
                 sweep_entry(&piece.world_box, velocity, world).filter(|&entry| entry < best)
@@ -310,11 +419,20 @@ pub(crate) fn object_impact(
             |node, best| entry(&node.aabb(), best),
             |index, best| {
                 let triangle = mesh.triangle(index);
-                let corners =
-                    [triangle.a, triangle.b, triangle.c].map(|corner| piece.to_local.transform_point(corner));
+                let corners = piece.local_corners(&triangle);
                 let reached = sweep_entry(&piece.local_box, local_travel, &Aabb::from_points(corners))?;
                 if reached >= best {
                     return None;
+                }
+                if let Some((normal, distance)) =
+                    support.and_then(|support| plane_separation(&corners, piece.local_box.center(), support))
+                {
+                    let approach = -normal.dot(local_travel);
+                    // Apart from the plane and not closing in, or reaching it too late.
+                    if (approach <= 0.0 && distance > 0.0) || (approach > 0.0 && distance >= best * approach)
+                    {
+                        return None;
+                    }
                 }
                 let before = best.min(1.0);
                 let time = match &climbing {
