@@ -7,8 +7,8 @@
 //! reach or swept by its motion): a node or triangle is skipped when its box misses the piece's
 //! box in the object frame or in the piece's own frame, so only the few triangles right at the
 //! piece reach the exact convex–triangle query, which stops as soon as the answer is known. A
-//! triangle is skipped as well when the piece lies wholly on one side of its plane, farther
-//! than the query needs (or, for a cast, reaching the plane too late or never): a pad over a
+//! triangle of a gap or cast is skipped as well when the piece lies wholly on one side of its
+//! plane, farther than the query needs (or reaching the plane too late or never): a pad over a
 //! finely meshed face is as far from the planes of all the triangles under it as from the
 //! nearest, and each needs only the piece's two support points along the normal. A gap is
 //! found by walking the tree nearest node first, skipping what lies no nearer than the
@@ -27,10 +27,10 @@ use parry3d_f64::query::details::NormalConstraints;
 use parry3d_f64::query::{
     self, ContactManifold, DefaultQueryDispatcher, PersistentQueryDispatcher, ShapeCastOptions,
 };
-use parry3d_f64::shape::{Shape, SupportMap, Triangle};
+use parry3d_f64::shape::{Shape, Triangle};
 
 use super::EvaluateError;
-use crate::geometry::{HullSupport, WarmHullSupport, to_parry_pose, to_parry_vector};
+use crate::geometry::{HullSupport, to_parry_pose, to_parry_vector};
 use crate::gripper::QueryShape;
 use crate::object::GraspObject;
 use crate::pose::Pose;
@@ -95,48 +95,33 @@ impl<'a> PlacedPiece<'a> {
         [triangle.a, triangle.b, triangle.c].map(|corner| self.to_local.transform_point(corner))
     }
 
-    /// A lower bound of the distance from the piece to `triangle` (object frame), `support`
-    /// being the piece's support map if it has one: the triangle's box in the piece's frame,
-    /// and then, when
-    /// that is below `limit`, the piece's distance to the triangle's plane if the piece lies
-    /// wholly on one side of it (a pad over a finely meshed face is as far from the plane of
-    /// every triangle under it as from the nearest one).
-    fn triangle_bound(&self, triangle: &Triangle, support: Option<&dyn SupportMap>, limit: f64) -> f64 {
+    /// A lower bound of the distance from the piece to `triangle` (object frame): the distance
+    /// of the triangle's box in the piece's frame, and, when that is below `limit` and
+    /// `beyond_plane` holds, the distance of the piece's box to the triangle's plane if the box
+    /// lies wholly on one side of it (a pad over a finely meshed face is as far from the plane
+    /// of every triangle under it as from the nearest one).
+    fn triangle_bound(&self, triangle: &Triangle, beyond_plane: bool, limit: f64) -> f64 {
         let corners = self.local_corners(triangle);
         let boxed = box_distance(&self.local_box, &Aabb::from_points(corners));
-        match support {
-            Some(support) if boxed < limit => plane_separation(&corners, self.local_box.center(), support)
-                .map_or(boxed, |(_, distance)| boxed.max(distance)),
-            _ => boxed,
+        if !beyond_plane || boxed >= limit {
+            return boxed;
         }
-    }
-
-    /// The piece's support map: `climbing` (its vertex graph's, made for the query) when it
-    /// has one, else parry's, if the piece has one.
-    fn support_map<'b>(&'b self, climbing: &'b Option<WarmHullSupport<'_>>) -> Option<&'b dyn SupportMap> {
-        match climbing {
-            Some(support) => Some(support),
-            None => self.piece.as_support_map(),
-        }
+        plane_separation(&corners, &self.local_box).map_or(boxed, |(_, distance)| boxed.max(distance))
     }
 }
 
-/// When a convex shape (`support`, its support map; `centre`, a point of its box) lies wholly
-/// on one side of the plane of the triangle `corners` (in the shape's frame): the plane's unit
-/// normal towards the shape and the shape's distance to the plane; `None` when the plane cuts
-/// the shape (or, the shape being on the other side of it from `centre`, that is not seen), or
-/// when the triangle is degenerate. One support point tells: on the side of `centre`.
-fn plane_separation(
-    corners: &[Vector; 3],
-    centre: Vector,
-    support: &dyn SupportMap,
-) -> Option<(Vector, f64)> {
+/// When the box `local_box` lies wholly on one side of the plane of the triangle `corners` (in
+/// the box's frame): the plane's unit normal towards the box and the box's distance to the
+/// plane; `None` when the plane cuts the box or the triangle is degenerate.
+fn plane_separation(corners: &[Vector; 3], local_box: &Aabb) -> Option<(Vector, f64)> {
     let [a, b, c] = *corners;
     let mut normal = (b - a).cross(c - a).try_normalize()?;
-    if normal.dot(centre - a) < 0.0 {
+    let mut centre = normal.dot(local_box.center() - a);
+    if centre < 0.0 {
         normal = -normal;
+        centre = -centre;
     }
-    let distance = normal.dot(support.local_support_point(-normal) - a);
+    let distance = centre - normal.abs().dot(local_box.half_extents());
     (distance >= 0.0).then_some((normal, distance))
 }
 
@@ -145,22 +130,19 @@ fn box_distance(a: &Aabb, b: &Aabb) -> f64 {
     (a.mins - b.maxs).max(b.mins - a.maxs).max(Vector::ZERO).length()
 }
 
-/// The object's triangles (index and triangle) within `margin` of the piece, as far as the
-/// box tests of the object's bounding-volume tree and each triangle's box and plane tests
-/// tell.
+/// The object's triangles (index and triangle) within `margin` of the piece's box, as far as
+/// the box tests of the object's bounding-volume tree and of each triangle tell (the plane
+/// test saves less than it costs here: a triangle near a pad's box is mostly near the pad).
 fn candidates<'a>(
     object: &'a GraspObject,
     piece: &'a PlacedPiece,
     margin: f64,
 ) -> impl Iterator<Item = (u32, Triangle)> + 'a {
     let mesh = object.trimesh();
-    let climbing = piece.support.map(HullSupport::warm);
     mesh.bvh()
         .leaves(move |node| piece.box_gap(&node.aabb(), margin) <= margin)
         .map(|index| (index, mesh.triangle(index)))
-        .filter(move |(_, triangle)| {
-            piece.triangle_bound(triangle, piece.support_map(&climbing), margin) <= margin
-        })
+        .filter(move |(_, triangle)| piece.triangle_bound(triangle, false, margin) <= margin)
 }
 
 /// Each convex piece of `shape` placed at `pose` (object frame), with its local box.
@@ -287,13 +269,10 @@ pub(crate) fn object_gap(
             query.local_box,
         );
         let climbing = piece.support.map(HullSupport::warm);
-        // The bounds climb on their own, leaving the exact queries' walks as they were.
-        let bounding = piece.support.map(HullSupport::warm);
-        let support = piece.support_map(&bounding);
         // The gap to triangle `index` when it is below `best`.
         let triangle_gap = |index: u32, best: f64| {
             let triangle = mesh.triangle(index);
-            if piece.triangle_bound(&triangle, support, best) >= best {
+            if piece.triangle_bound(&triangle, true, best) >= best {
                 return None;
             }
             let contact = match &climbing {
@@ -393,9 +372,6 @@ pub(crate) fn object_impact(
     for piece in placed_pieces(shape, start) {
         let local_travel = piece.to_local.rotation * velocity;
         let climbing = piece.support.map(HullSupport::warm);
-        // The bounds climb on their own, leaving the exact queries' walks as they were.
-        let bounding = piece.support.map(HullSupport::warm);
-        let support = piece.support_map(&bounding);
         // The tree's nodes in the order the moving box reaches them (the time it first meets a
         // node's box, in the object frame and in the piece's, is a lower bound of the times of
         // impact inside it): a node or triangle the box cannot reach before the first impact
@@ -424,9 +400,7 @@ pub(crate) fn object_impact(
                 if reached >= best {
                     return None;
                 }
-                if let Some((normal, distance)) =
-                    support.and_then(|support| plane_separation(&corners, piece.local_box.center(), support))
-                {
+                if let Some((normal, distance)) = plane_separation(&corners, &piece.local_box) {
                     let approach = -normal.dot(local_travel);
                     // Apart from the plane and not closing in, or reaching it too late.
                     if (approach <= 0.0 && distance > 0.0) || (approach > 0.0 && distance >= best * approach)

@@ -42,9 +42,13 @@ pub const HULL_SAMPLE_SPACING: f64 = 5e-4;
 /// The largest distance of a convex piece's vertex outside its simplified hull (metres).
 pub const HULL_SIMPLIFICATION_TOLERANCE: f64 = 2e-4;
 
-/// Convex pieces with at most this many vertices are kept as they are, and their support
-/// points found by scanning their vertices.
+/// Convex pieces with at most this many vertices are kept as they are (not simplified).
 const SIMPLE_PIECE_VERTICES: usize = 24;
+
+/// Convex pieces with at most this many vertices have their support points found by scanning
+/// their vertices; more, and climbing their vertex graph takes fewer steps (a vertex of a
+/// triangulated hull has about six neighbours).
+const SCANNED_PIECE_VERTICES: usize = 8;
 
 /// The most sample points along a hull triangle's edge, whatever its length.
 const MAX_EDGE_SAMPLES: usize = 64;
@@ -123,7 +127,7 @@ impl PieceQuery {
             sphere_radius: sphere.radius(),
             support: piece
                 .as_convex_polyhedron()
-                .filter(|polyhedron| polyhedron.points().len() > SIMPLE_PIECE_VERTICES)
+                .filter(|polyhedron| polyhedron.points().len() > SCANNED_PIECE_VERTICES)
                 .map(|polyhedron| Arc::new(HullSupport::new(polyhedron))),
         }
     }
