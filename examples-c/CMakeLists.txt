@@ -11,7 +11,7 @@
 cmake_minimum_required(VERSION 3.22)
 project(graspmc_examples LANGUAGES C CXX)
 
-find_package(GraspMC 0.1 CONFIG REQUIRED)
+find_package(GraspMC 0.2 CONFIG REQUIRED)
 
 # C: map a grasp into the world (graspmc.h).
 add_executable(map_grasp map_grasp.c)
