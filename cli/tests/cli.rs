@@ -838,8 +838,8 @@ fn reference_makes_a_set_once_and_reuses_it_while_its_settings_hold() {
 fn experiment_budget_holds_every_method_to_the_budget() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("results");
-    let study = || {
-        graspmc_ok(&[
+    let study = |extra: &[&str]| {
+        let mut arguments = vec![
             "experiment",
             "--budget",
             "1500",
@@ -853,9 +853,11 @@ fn experiment_budget_holds_every_method_to_the_budget() {
             "3",
             "--out",
             path_arg(&out),
-        ])
+        ];
+        arguments.extend_from_slice(extra);
+        graspmc_ok(&arguments)
     };
-    let first = study();
+    let first = study(&[]);
     assert!(first.contains("reference") && first.contains("made"), "{first}");
     let (header, runs) = read_csv(&out.join("budget-runs.csv"));
     assert_eq!(runs.len(), 4 * 2, "four methods, two seeds");
@@ -884,27 +886,11 @@ fn experiment_budget_holds_every_method_to_the_budget() {
     }
     // Run again: the reference is reused, and the same seed gives the same runs.
     let written = std::fs::read(out.join("budget-runs.csv")).unwrap();
-    let again = study();
+    let again = study(&[]);
     assert!(again.contains("reused"), "{again}");
     assert_eq!(std::fs::read(out.join("budget-runs.csv")).unwrap(), written);
     // Some methods only, in any order: the same runs as in the whole study.
-    graspmc_ok(&[
-        "experiment",
-        "--budget",
-        "1500",
-        "--seeds",
-        "2",
-        "--reference-points",
-        "300",
-        "--objects",
-        "pitcher",
-        "--demo-count",
-        "3",
-        "--methods",
-        "default,random_walk",
-        "--out",
-        path_arg(&out),
-    ]);
+    study(&["--methods", "default,random_walk"]);
     let (_, some) = read_csv(&out.join("budget-runs.csv"));
     let expected: Vec<Vec<String>> = runs
         .iter()
